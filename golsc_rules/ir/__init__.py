@@ -1,0 +1,1 @@
+"""The typed IR: vocabulary (sorts, predicates, constraints), formulas, rules and the corpus."""

@@ -1,0 +1,60 @@
+"""Turn Lark's parse errors into located diagnostics that say what was expected."""
+
+from __future__ import annotations
+
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from golsc_rules.errors import Diagnostic, error
+from golsc_rules.syntax.source import Source
+
+_NAMES = {
+    "LPAR": "'('", "RPAR": "')'", "COMMA": "','", "_DOT": "'.'", "DOT": "'.'",
+    "STRING": "a quoted string", "NAME": "a variable or entity name", "PRED": "a predicate name",
+    "RULE_ID": "a rule id like RW-008", "ARROW": "'->'", "AND": "'&'", "OR": "'|'", "NOT": "'~'",
+    "IFF": "'<->'", "QUANT": "'forall' or 'exists'", "MODAL": "'must', 'may' or 'should'",
+    "UNLESS": "'unless'", "SORT": "a sort name", "VAR": "a variable", "KIND": "'observable' or 'action'",
+    "PFIELD": "'reads', 'means' or 'threshold'", "$END": "the end of the input",
+}
+
+
+def describe_expected(names: set[str] | frozenset[str]) -> str:
+    """A readable list of expected terminals."""
+    shown = sorted({_NAMES.get(n, _keyword(n)) for n in names})
+    if len(shown) > 8:
+        shown = shown[:8] + ["..."]
+    return ", ".join(shown)
+
+
+def _keyword(name: str) -> str:
+    if name.startswith("__ANON") or name.isupper():
+        return name.lower().replace("_", " ").strip() if not name.startswith("__ANON") else "a word"
+    return name
+
+
+def parse_error(exc: UnexpectedInput, src: Source, base: int = 0, what: str = "input") -> Diagnostic:
+    """One E100/E106 diagnostic for a Lark error at offset `base` within `src`."""
+    pos = base + (exc.pos_in_stream or 0)
+    if isinstance(exc, UnexpectedCharacters):
+        ch = src.text[pos] if pos < len(src.text) else ""
+        if ch == '"':
+            return error("E106", "unterminated string: no closing '\"'", src.span(pos, pos + 1),
+                         "close the string with '\"'; strings cannot contain '\"' or '\\'")
+        return error("E100", f"syntax error in {what}: unexpected character {ch!r}",
+                     src.span(pos, pos + 1),
+                     f"expected {describe_expected(exc.allowed or set())}")
+    if isinstance(exc, UnexpectedEOF):
+        end = len(src.text)
+        return error("E100", f"syntax error in {what}: unexpected end of input", src.span(end, end),
+                     f"expected {describe_expected(set(exc.expected))}")
+    if isinstance(exc, UnexpectedToken):
+        tok = exc.token
+        start = base + (tok.start_pos or 0)
+        if tok.type == "$END":
+            end = base + len(src.text[base:])
+            return error("E100", f"syntax error in {what}: unexpected end of input",
+                         src.span(min(end, len(src.text)), min(end, len(src.text))),
+                         f"expected {describe_expected(exc.accepts or exc.expected)}")
+        return error("E100", f"syntax error in {what}: unexpected {str(tok)!r}",
+                     src.span(start, start + len(str(tok))),
+                     f"expected {describe_expected(exc.accepts or exc.expected)}")
+    return error("E100", f"syntax error in {what}", src.span(pos, pos), "check the syntax")
