@@ -1,0 +1,1 @@
+"""The golsc-rules command line: thin typer commands, the only layer that prints."""

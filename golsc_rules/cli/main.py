@@ -1,0 +1,293 @@
+"""`golsc-rules`: lint, fmt, show and list (rule authors); later closure, prove, test, replay."""
+
+from __future__ import annotations
+
+import json
+import sys
+import traceback
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from golsc_rules import __version__
+from golsc_rules.errors import GolscError, Severity
+from golsc_rules.lint import render as lint_render
+from golsc_rules.lint.registry import unknown_selectors
+from golsc_rules.lint.runner import lint as run_lint
+
+app = typer.Typer(add_completion=False, no_args_is_help=True,
+                  help="Write, check and use a corpus of formal traffic rules.",
+                  context_settings={"help_option_names": ["-h", "--help"]})
+
+EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
+_STATE = {"debug": False}
+
+
+class LintFormat(str, Enum):
+    text = "text"
+    json = "json"
+    sarif = "sarif"
+    github = "github"
+
+
+class RuleForm(str, Enum):
+    fol = "fol"
+    english = "english"
+    json = "json"
+
+
+PathsArg = Annotated[Optional[list[Path]], typer.Argument(
+    help="Rule files or folders (default: the bundled California corpus).", show_default=False)]
+VocabOpt = Annotated[Optional[list[Path]], typer.Option(
+    "--vocab", help="Vocabulary files or folders (default: those found with the rules, else the "
+    "bundled vocabulary).", show_default=False)]
+
+
+def _fail(exc: GolscError, code: int = EXIT_USAGE) -> None:
+    for d in exc.diagnostics:
+        where = f"{d.span}: " if d.span else ""
+        typer.echo(f"{where}{d.code} error: {d.message}", err=True)
+        if d.help:
+            typer.echo(f"  help: {d.help}", err=True)
+    raise typer.Exit(code)
+
+
+def _split(values: Optional[list[str]]) -> list[str]:
+    out: list[str] = []
+    for v in values or []:
+        out.extend(s.strip() for s in v.split(",") if s.strip())
+    return out
+
+
+@app.callback()
+def main(debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of internal "
+                                             "errors.")] = False,
+         version: Annotated[bool, typer.Option("--version", help="Print the version.")] = False
+         ) -> None:
+    """golsc-rules: rules in FOL or structured English, checked and used."""
+    _STATE["debug"] = debug
+    if version:
+        typer.echo(f"golsc-rules {__version__}")
+        raise typer.Exit(EXIT_CLEAN)
+
+
+@app.command()
+def lint(paths: PathsArg = None, vocab: VocabOpt = None,
+         select: Annotated[Optional[list[str]], typer.Option(
+             "--select", help="Report only these codes or prefixes (comma-separated).")] = None,
+         ignore: Annotated[Optional[list[str]], typer.Option(
+             "--ignore", help="Do not report these codes or prefixes (comma-separated).")] = None,
+         output_format: Annotated[LintFormat, typer.Option(
+             "--format", help="Output format.")] = LintFormat.text,
+         deep: Annotated[bool, typer.Option("--deep", help="Also run the checks that need Z3.")]
+         = False) -> None:
+    """Check rule files: syntax, vocabulary, sorts, variables, citations. Exit 1 on findings."""
+    sel, ign = _split(select), _split(ignore)
+    bad = unknown_selectors(sel + ign)
+    if bad:
+        typer.echo(f"error: unknown lint code or prefix: {', '.join(bad)}", err=True)
+        typer.echo("  help: `golsc-rules rules` lists the codes", err=True)
+        raise typer.Exit(EXIT_USAGE)
+    try:
+        result = run_lint(paths, vocab, sel, ign, deep)
+    except GolscError as exc:
+        _fail(exc)
+    diags = result.diagnostics
+    if output_format is LintFormat.text:
+        lookup = result.corpus.source
+        if diags:
+            typer.echo(lint_render.render_text(diags, _lookup(result)))
+            typer.echo("")
+        typer.echo(f"{len(result.corpus.rules)} rules in {len(result.corpus.files)} files: "
+                   f"{result.errors} errors, {result.warnings} warnings")
+        del lookup
+    elif output_format is LintFormat.json:
+        typer.echo(lint_render.render_json(diags))
+    elif output_format is LintFormat.sarif:
+        typer.echo(lint_render.render_sarif(diags))
+    else:
+        out = lint_render.render_github(diags)
+        if out:
+            typer.echo(out)
+    raise typer.Exit(EXIT_FINDINGS if diags else EXIT_CLEAN)
+
+
+def _lookup(result: object):  # type: ignore[no-untyped-def]
+    from golsc_rules.syntax.source import read_source
+
+    corpus = result.corpus  # type: ignore[attr-defined]
+    cache: dict[str, object] = {}
+
+    def find(path: str):  # type: ignore[no-untyped-def]
+        src = corpus.source(path)
+        if src is not None:
+            return src
+        if path not in cache:
+            try:
+                cache[path] = read_source(Path(path), path)
+            except (GolscError, OSError):
+                cache[path] = None
+        return cache[path]
+
+    return find
+
+
+@app.command()
+def fmt(paths: PathsArg = None,
+        check: Annotated[bool, typer.Option("--check", help="Change nothing; exit 1 if a file "
+                                            "would be reformatted.")] = False) -> None:
+    """Rewrite rule files in the canonical layout (atomically, only if the rules stay the same)."""
+    from golsc_rules.fmt import format_path, write_atomically
+    from golsc_rules.ir.corpus import display_path, find_files
+    from golsc_rules.resources import corpus_dir
+
+    targets = find_files(paths or [corpus_dir()], ".rules")
+    for p in paths or []:
+        if not p.exists():
+            _fail(GolscError(_usage(f"no such file or folder: {p}")))
+    if not targets:
+        _fail(GolscError(_usage("no .rules files found")))
+    changed = failed = 0
+    for path in targets:
+        name = display_path(path)
+        try:
+            res = format_path(path, name)
+        except GolscError as exc:
+            failed += 1
+            for d in exc.diagnostics:
+                typer.echo(f"{d.span or name}: {d.code} error: {d.message}", err=True)
+                if d.help:
+                    typer.echo(f"  help: {d.help}", err=True)
+            continue
+        if res.changed:
+            changed += 1
+            if check:
+                typer.echo(f"would reformat {name}")
+            else:
+                write_atomically(path, res.formatted)
+                typer.echo(f"reformatted {name}")
+    verb = "would be reformatted" if check else "reformatted"
+    typer.echo(f"{changed} file{'s' if changed != 1 else ''} {verb}, "
+               f"{len(targets) - changed - failed} unchanged, {failed} could not be parsed")
+    raise typer.Exit(EXIT_FINDINGS if failed or (check and changed) else EXIT_CLEAN)
+
+
+def _usage(message: str):  # type: ignore[no-untyped-def]
+    from golsc_rules.errors import error
+    return error("E110", message, None, "check the path")
+
+
+def _load_checked(paths: Optional[list[Path]], vocab: Optional[list[Path]]):  # type: ignore[no-untyped-def]
+    from golsc_rules.ir.corpus import load_corpus
+    try:
+        corpus, diags = load_corpus(paths, vocab)
+    except GolscError as exc:
+        _fail(exc)
+    errors = [d for d in diags if d.severity == Severity.ERROR]
+    if errors:
+        typer.echo(f"error: the corpus has {len(errors)} errors; run `golsc-rules lint` to see "
+                   "them", err=True)
+        if not corpus.rules:
+            raise typer.Exit(EXIT_FINDINGS)
+    return corpus
+
+
+@app.command()
+def show(rule_id: Annotated[str, typer.Argument(help="A rule id, e.g. RW-008.")],
+         as_: Annotated[RuleForm, typer.Option("--as", help="How to print the rule.")]
+         = RuleForm.fol,
+         paths: Annotated[Optional[list[Path]], typer.Option(
+             "--rules", help="Rule files or folders (default: the bundled corpus).")] = None,
+         vocab: VocabOpt = None) -> None:
+    """Print one rule in FOL, in structured English, or as JSON."""
+    from golsc_rules.render.english import rule_sentence
+    from golsc_rules.render.fol import rule_text
+
+    corpus = _load_checked(paths, vocab)
+    rule = corpus.rule(rule_id)
+    if rule is None:
+        import difflib
+        near = difflib.get_close_matches(rule_id, [r.id for r in corpus.rules], n=3)
+        typer.echo(f"error: no rule {rule_id}" + (f"; did you mean {', '.join(near)}?"
+                                                   if near else ""), err=True)
+        raise typer.Exit(EXIT_USAGE)
+    try:
+        english = rule_sentence(corpus.vocabulary, rule.logic)
+    except GolscError:
+        english = None
+    if as_ is RuleForm.json:
+        typer.echo(json.dumps(_rule_json(rule, english), indent=2, ensure_ascii=False))
+        return
+    typer.echo(f"{rule.id}  {rule.title}")
+    typer.echo(f"  handbook: {rule.citation.handbook}")
+    if rule.citation.statutes:
+        typer.echo(f"  statute:  {', '.join(rule.citation.statutes)}")
+    if rule.span is not None:
+        typer.echo(f"  defined:  {rule.span}")
+    text = rule_text(rule.logic) if as_ is RuleForm.fol else english
+    if text is None:
+        typer.echo("error: this rule has no English form (it uses -> or <-> in a condition)",
+                   err=True)
+        raise typer.Exit(EXIT_FINDINGS)
+    typer.echo(text)
+
+
+def _rule_json(rule, english):  # type: ignore[no-untyped-def]
+    from golsc_rules.render.fol import rule_text
+    return {"id": rule.id, "title": rule.title, "handbook": rule.citation.handbook,
+            "statutes": list(rule.citation.statutes), "source": rule.citation.source,
+            "note": rule.citation.note,
+            "modalities": [m.value for m in rule.logic.modalities],
+            "variables": dict(rule.sorts), "fol": rule_text(rule.logic), "english": english,
+            "location": str(rule.span) if rule.span else None}
+
+
+@app.command("list")
+def list_rules(section: Annotated[Optional[str], typer.Option(
+                   "--section", help="Only rules whose handbook citation starts with this "
+                   "(case-insensitive).")] = None,
+               paths: Annotated[Optional[list[Path]], typer.Option(
+                   "--rules", help="Rule files or folders (default: the bundled corpus).")]
+               = None, vocab: VocabOpt = None) -> None:
+    """List the rules: id, modality, title and handbook section."""
+    corpus = _load_checked(paths, vocab)
+    rules = [r for r in corpus.rules
+             if section is None or r.citation.handbook.lower().startswith(section.lower())]
+    if section is not None and not rules:
+        chapters = "; ".join(corpus.chapters)
+        typer.echo(f"error: no rule cites a section starting with {section!r}", err=True)
+        typer.echo(f"  help: the chapters are: {chapters}", err=True)
+        raise typer.Exit(EXIT_USAGE)
+    for r in rules:
+        modal = "/".join(m.words for m in r.logic.modalities)
+        typer.echo(f"{r.id:<9} {modal:<9} {r.title}  [{r.citation.handbook}]")
+    typer.echo(f"{len(rules)} rules")
+
+
+@app.command("rules")
+def lint_rules() -> None:
+    """List the lint codes with their names and summaries."""
+    from golsc_rules.lint.registry import all_rules
+    for code, cls in all_rules().items():
+        typer.echo(f"{code}  {cls.severity.value:<7} {cls.name:<32} {cls.summary()}")
+
+
+def run() -> None:
+    """Entry point: user mistakes exit 1 or 2 with a message; tracebacks only with --debug."""
+    try:
+        app(standalone_mode=True)
+    except SystemExit:
+        raise
+    except GolscError as exc:
+        for d in exc.diagnostics:
+            print(f"{d.span or ''} {d.code} error: {d.message}".strip(), file=sys.stderr)
+        sys.exit(EXIT_USAGE)
+    except Exception as exc:  # an internal error, reported as such
+        if _STATE["debug"] or "--debug" in sys.argv:
+            traceback.print_exc()
+        else:
+            print(f"internal error: {type(exc).__name__}: {exc} (run with --debug for the "
+                  "traceback, and please report it)", file=sys.stderr)
+        sys.exit(EXIT_USAGE)

@@ -1,0 +1,84 @@
+"""Diagnostic renderers: text (with source line and caret), json, sarif and github."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+
+from golsc_rules import __version__
+from golsc_rules.errors import Diagnostic
+from golsc_rules.lint.registry import all_rules
+from golsc_rules.syntax.source import Source
+
+SourceLookup = Callable[[str], Source | None]
+
+
+def render_text(diags: Sequence[Diagnostic], lookup: SourceLookup) -> str:
+    """ruff-like: `path:line:col: CODE message`, the source line, a caret, a help line."""
+    blocks = []
+    for d in diags:
+        where = f"{d.span}: " if d.span else ""
+        lines = [f"{where}{d.code} {d.severity.value}: {d.message}"]
+        src = lookup(d.span.path) if d.span else None
+        if src is not None and d.span is not None:
+            text = src.line_text(d.span.line).expandtabs(1)
+            if text.strip():
+                width = max(1, (d.span.end_col - d.span.col) if d.span.end_line == d.span.line
+                            else len(text) - d.span.col + 1)
+                gutter = f"{d.span.line:>4} | "
+                lines.append(gutter + text)
+                lines.append(" " * (len(gutter) + d.span.col - 1) + "^" * min(width, 80))
+        if d.help:
+            lines.append(f"  help: {d.help}")
+        blocks.append("\n".join(lines))
+    return "\n\n".join(blocks)
+
+
+def _span_dict(d: Diagnostic) -> dict[str, object] | None:
+    if d.span is None:
+        return None
+    s = d.span
+    return {"path": s.path, "line": s.line, "col": s.col, "end_line": s.end_line,
+            "end_col": s.end_col}
+
+
+def render_json(diags: Sequence[Diagnostic]) -> str:
+    out = [{"code": d.code, "severity": d.severity.value, "message": d.message,
+            "location": _span_dict(d), "help": d.help} for d in diags]
+    return json.dumps(out, indent=2, ensure_ascii=False)
+
+
+def render_github(diags: Sequence[Diagnostic]) -> str:
+    """GitHub Actions workflow commands, one a line."""
+    lines = []
+    for d in diags:
+        level = "error" if d.severity.value == "error" else "warning"
+        loc = ""
+        if d.span:
+            loc = (f" file={d.span.path},line={d.span.line},col={d.span.col},"
+                   f"endLine={d.span.end_line},endColumn={d.span.end_col},title={d.code}")
+        msg = f"{d.code} {d.message}" + (f" (help: {d.help})" if d.help else "")
+        lines.append(f"::{level}{loc}::{msg.replace(chr(10), ' ')}")
+    return "\n".join(lines)
+
+
+def render_sarif(diags: Sequence[Diagnostic]) -> str:
+    """SARIF 2.1.0 with one reportingDescriptor per lint rule."""
+    rules = [{"id": code, "name": cls.name, "shortDescription": {"text": cls.summary()},
+              "defaultConfiguration": {"level": cls.severity.value}}
+             for code, cls in all_rules().items()]
+    results = []
+    for d in diags:
+        r: dict[str, object] = {"ruleId": d.code, "level": d.severity.value,
+                                "message": {"text": d.message + (f" help: {d.help}" if d.help
+                                                                 else "")}}
+        if d.span:
+            r["locations"] = [{"physicalLocation": {
+                "artifactLocation": {"uri": d.span.path},
+                "region": {"startLine": d.span.line, "startColumn": d.span.col,
+                           "endLine": d.span.end_line, "endColumn": d.span.end_col}}}]
+        results.append(r)
+    doc = {"$schema": "https://json.schemastore.org/sarif-2.1.0.json", "version": "2.1.0",
+           "runs": [{"tool": {"driver": {"name": "golsc-rules", "version": __version__,
+                                         "rules": rules}}, "results": results}]}
+    return json.dumps(doc, indent=2, ensure_ascii=False)

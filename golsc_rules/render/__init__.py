@@ -1,0 +1,1 @@
+"""Renderers: IR rules back to canonical FOL and to structured English."""

@@ -1,0 +1,133 @@
+"""The canonical layout of rule files (`golsc-rules fmt`): printed from the AST, comments kept."""
+
+from __future__ import annotations
+
+import textwrap
+
+from golsc_rules.syntax import ast
+
+WIDTH = 96  # [characters] a formatted line's target length
+INDENT = "  "
+CONT = " " * 8
+
+_MODAL = {"must": "must", "must_not": "must not", "may": "may", "should": "should"}
+_LEVEL = {ast.AIff: 1, ast.AImplies: 2, ast.AOr: 3, ast.AAnd: 4}
+
+
+def _atom(a: ast.AAtom) -> str:
+    return f"{a.name}({', '.join(n.text for n in a.args)})"
+
+
+def formula(f: ast.AFormula) -> str:
+    """An AST formula in canonical FOL; parses back to an equal AST."""
+    if isinstance(f, ast.AAtom):
+        return _atom(f)
+    if isinstance(f, ast.AModal):
+        return f"{_MODAL[f.modality]} {_atom(f.atom)}"
+    if isinstance(f, ast.ANot):
+        return "~" + _wrap(f.arg, 5)
+    if isinstance(f, ast.AAnd):
+        return " & ".join(_wrap(a, 4, True) for a in f.args)
+    if isinstance(f, ast.AOr):
+        return " | ".join(_wrap(a, 3, True) for a in f.args)
+    if isinstance(f, ast.AImplies):
+        return f"{_wrap(f.left, 2, True)} -> {_wrap(f.right, 2)}"
+    if isinstance(f, ast.AIff):
+        return f"{_wrap(f.left, 1, True)} <-> {_wrap(f.right, 1, True)}"
+    return f"{f.kind} {', '.join(n.text for n in f.names)}. {formula(f.body)}"
+
+
+def _wrap(f: ast.AFormula, parent: int, strict: bool = False) -> str:
+    level = _LEVEL.get(type(f), 0 if isinstance(f, ast.AQuant) else 6)
+    text = formula(f)
+    return f"({text})" if level < parent or (strict and level == parent) else text
+
+
+def _pieces(rf: ast.ARuleFormula) -> list[str]:
+    """The breakable pieces of a rule formula: prefix + first conjunct, conjuncts, head, unless."""
+    f, prefix = rf.formula, ""
+    if isinstance(f, ast.AQuant) and f.kind == "forall":
+        prefix = f"forall {', '.join(n.text for n in f.names)}. "
+        f = f.body
+    if not isinstance(f, ast.AImplies):
+        pieces = [prefix + formula(f)]
+    else:
+        body = f.left
+        conj = [_wrap(a, 4, True) for a in body.args] if isinstance(body, ast.AAnd) \
+            else [_wrap(body, 2, True)]
+        pieces = [prefix + conj[0]] + ["& " + c for c in conj[1:]] + ["-> " + _wrap(f.right, 2)]
+    if rf.unless is not None:
+        pieces.append("unless " + formula(rf.unless))
+    return pieces
+
+
+def rule_formula(rf: ast.ARuleFormula, lead: str) -> str:
+    """`lead` + the formula, filled to WIDTH, continuation lines indented."""
+    lines, current = [], lead
+    for piece in _pieces(rf):
+        if current.strip() and len(current) + 1 + len(piece) > WIDTH and current != lead:
+            lines.append(current)
+            current = CONT + piece
+        else:
+            current = current + ("" if current == lead else " ") + piece
+    lines.append(current)
+    return "\n".join(lines)
+
+
+def english(value: str, lead: str) -> str:
+    words = " ".join(value.split())
+    body = textwrap.wrap(f'{lead}"{words}"', width=WIDTH, subsequent_indent=CONT,
+                         break_long_words=False, break_on_hyphens=False)
+    return "\n".join(body)
+
+
+def _comments_between(comments: tuple[ast.Comment, ...], start: int, end: int) -> list[str]:
+    return [c.text for c in comments if start <= c.span.start < end]
+
+
+def format_file(tree: ast.AFile, text: str) -> str:
+    """The whole file in canonical layout; every comment is kept, on its own line."""
+    out: list[str] = []
+    pos = 0
+    for r in tree.rules:
+        lead = _comments_between(tree.comments, pos, r.span.start)
+        if out:
+            out.append("")
+        out.extend(lead)
+        out.extend(_rule_lines(r, tree.comments))
+        pos = r.span.end
+    tail = _comments_between(tree.comments, pos, len(text) + 1)
+    if tail:
+        if out:
+            out.append("")
+        out.extend(tail)
+    return "\n".join(out) + "\n"
+
+
+def _rule_lines(r: ast.ARule, comments: tuple[ast.Comment, ...]) -> list[str]:
+    fields: list[tuple[int, str]] = []
+    for key in ("handbook", "statutes", "sources", "notes"):
+        word = {"statutes": "statute", "sources": "source", "notes": "note"}.get(key, key)
+        for s in getattr(r, key):
+            fields.append((s.span.start, f'{INDENT}{word} "{s.value}"'))
+    for rf in r.fol:
+        fields.append((rf.span.start, rule_formula(rf, f"{INDENT}fol ")))
+    for s in r.english:
+        fields.append((s.span.start, english(s.value, f"{INDENT}english ")))
+    lines = [f'rule {r.rule_id} "{r.title.value}"']
+    pos = r.title.span.end
+    inner = sorted(fields, key=lambda kv: kv[0])
+    canonical = _canonical_order(fields)
+    for start, text in inner:
+        for c in _comments_between(comments, pos, start):
+            lines.append(INDENT + c)
+        pos = start
+    lines.extend(text for _, text in canonical)
+    for c in _comments_between(comments, pos, r.span.end + 1):
+        lines.append(INDENT + c)
+    return lines
+
+
+def _canonical_order(fields: list[tuple[int, str]]) -> list[tuple[int, str]]:
+    order = ("handbook", "statute", "source", "note", "fol", "english")
+    return sorted(fields, key=lambda kv: (order.index(kv[1].split()[0]), kv[0]))
