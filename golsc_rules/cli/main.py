@@ -266,6 +266,56 @@ def list_rules(section: Annotated[Optional[str], typer.Option(
     typer.echo(f"{len(rules)} rules")
 
 
+class FactSyntax(str, Enum):
+    english = "english"
+    fol = "fol"
+
+
+@app.command()
+def facts(file: Annotated[Path, typer.Argument(help="A scene description: English fact "
+                                               "sentences, or comma-separated FOL literals.")],
+          syntax: Annotated[FactSyntax, typer.Option("--syntax", help="How the file is written.")]
+          = FactSyntax.english,
+          as_: Annotated[RuleForm, typer.Option("--as", help="How to print the facts.")]
+          = RuleForm.fol,
+          vocab: VocabOpt = None) -> None:
+    """Parse a scene description into its ground facts (checked against the vocabulary)."""
+    from golsc_rules.ir.corpus import display_path, load_corpus
+    from golsc_rules.ir.facts import from_english, from_fol
+    from golsc_rules.lint.render import render_text
+    from golsc_rules.render.english import condition_text
+    from golsc_rules.syntax.english import parse_english_facts
+    from golsc_rules.syntax.fol import parse_literals
+    from golsc_rules.syntax.source import read_source
+
+    src = None
+    try:
+        corpus, _ = load_corpus(None, vocab)
+        src = read_source(file, display_path(file))
+        if syntax is FactSyntax.english and corpus.english is not None:
+            lits, diags = from_english(parse_english_facts(corpus.english, corpus.vocabulary, src),
+                                       corpus.vocabulary)
+        else:
+            lits, diags = from_fol(parse_literals(src), corpus.vocabulary)
+    except GolscError as exc:
+        typer.echo(render_text(exc.diagnostics, lambda p: src), err=True)
+        raise typer.Exit(EXIT_FINDINGS) from None
+    if diags:
+        typer.echo(render_text(diags, lambda p: src), err=True)
+        raise typer.Exit(EXIT_FINDINGS)
+    if as_ is RuleForm.json:
+        typer.echo(json.dumps([str(x) for x in lits], indent=2))
+    elif as_ is RuleForm.english:
+        from golsc_rules.ir import formula as F
+        for x in lits:
+            node = F.Modal(x.modality, x.atom) if x.modality else (
+                F.Not(x.atom) if x.negated else x.atom)
+            typer.echo(condition_text(corpus.vocabulary, node) + ".")
+    else:
+        for x in lits:
+            typer.echo(str(x))
+
+
 @app.command("rules")
 def lint_rules() -> None:
     """List the lint codes with their names and summaries."""

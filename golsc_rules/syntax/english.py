@@ -99,7 +99,7 @@ def build_english(vocab: Vocabulary) -> EnglishGrammar:
     """Build the English parser for a vocabulary; an ambiguous template set is an error."""
     text, rule_preds, noun_sorts = grammar_text(vocab)
     try:
-        parser = Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
+        parser = Lark(text, parser="lalr", lexer="contextual", propagate_positions=True, cache=True,
                       start=["rule_sentence", "fact_text"], maybe_placeholders=False, strict=True)
     except GrammarError as exc:
         raise GolscError(error("V218", "the vocabulary's English templates are ambiguous: "

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import difflib
+
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
 from golsc_rules.errors import Diagnostic, error
@@ -54,7 +56,11 @@ def parse_error(exc: UnexpectedInput, src: Source, base: int = 0, what: str = "i
             return error("E100", f"syntax error in {what}: unexpected end of input",
                          src.span(min(end, len(src.text)), min(end, len(src.text))),
                          f"expected {describe_expected(exc.accepts or exc.expected)}")
+        expected = exc.accepts or exc.expected
+        words = [n.lower() for n in expected if n.isupper() and not n.startswith("_")]
+        near = difflib.get_close_matches(str(tok).lower(), words, n=1, cutoff=0.75)
+        hint = f"did you mean {near[0]!r}? " if near else ""
         return error("E100", f"syntax error in {what}: unexpected {str(tok)!r}",
                      src.span(start, start + len(str(tok))),
-                     f"expected {describe_expected(exc.accepts or exc.expected)}")
+                     f"{hint}expected {describe_expected(expected)}")
     return error("E100", f"syntax error in {what}", src.span(pos, pos), "check the syntax")

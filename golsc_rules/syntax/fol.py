@@ -20,7 +20,7 @@ MODALITY_WORDS = {"must": "must", "may": "may", "should": "should"}
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
     text = grammar_path("rules.lark").read_text(encoding="utf-8")
-    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
+    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True, cache=True,
                 start=["file", "rule_formula", "literal_list"], maybe_placeholders=False)
 
 

@@ -64,7 +64,7 @@ class VocabFile:
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
     text = grammar_path("vocab.lark").read_text(encoding="utf-8")
-    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
+    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True, cache=True,
                 maybe_placeholders=False)
 
 
