@@ -43,14 +43,16 @@ def build_rule_logic(rf: ast.ARuleFormula, vocab: Vocabulary
             "write `forall x, y. CONDITIONS -> must ACTION(x, y)`"))
         return None, (), scope.diags
     body = _convert(scope, formula.left, in_head=False)
-    heads = _heads(scope, formula.right)
     body_vars = set(scope.used)
+    heads = _heads(scope, formula.right)
     head_vars = set(a for h in heads for a in h.atom.args) if heads else set()
     unless = None
     if rf.unless is not None:
         before = set(scope.used)
+        body_sorts = dict(scope.sorts)
         unless = _convert(scope, rf.unless, in_head=False)
         _check_unless_vars(scope, rf.unless, before)
+        scope.sorts.update(body_sorts)
     _check_variables(scope, heads, body_vars, head_vars, formula)
     if any(d.severity == "error" for d in scope.diags) or body is None or heads is None:
         return None, (), scope.diags
