@@ -9,10 +9,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+from hypothesis import HealthCheck, settings
 
 from golsc_rules.ir.corpus import Corpus, load_corpus
 from golsc_rules.ir.vocabulary import Vocabulary, build_vocabulary
 from golsc_rules.syntax.english import EnglishGrammar, build_english
+
+settings.register_profile("default", max_examples=150, deadline=None,
+                          suppress_health_check=[HealthCheck.function_scoped_fixture,
+                                                 HealthCheck.too_slow])
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 TESTS = Path(__file__).resolve().parent
 REPO = TESTS.parent
@@ -207,3 +213,37 @@ def load(tmp_path: Path):
         return load_corpus([root])
 
     return do
+
+
+# ---- helpers: one formula through a front end and the IR builder --------------------------------
+def fol_logic(text: str, vocab: Vocabulary, path: str = "t.rules"):
+    """FOL rule formula text -> (RuleLogic | None, sorts, diagnostics)."""
+    from golsc_rules.ir.build import build_rule_logic
+    from golsc_rules.syntax.fol import parse_rule_formula
+    from golsc_rules.syntax.source import Source
+
+    return build_rule_logic(parse_rule_formula(Source.of(path, text)), vocab)
+
+
+def english_logic(text: str, vocab: Vocabulary, grammar: EnglishGrammar, path: str = "t.rules"):
+    """An English rule sentence -> (RuleLogic | None, sorts, diagnostics)."""
+    from golsc_rules.ir.build import build_rule_logic
+    from golsc_rules.syntax.english import parse_english_rule
+    from golsc_rules.syntax.source import Source
+
+    src = Source.of(path, text)
+    return build_rule_logic(parse_english_rule(grammar, vocab, src, 0, len(text)), vocab)
+
+
+def codes_at(diags) -> set[tuple[str, int, int]]:
+    """The (code, line, col) of each diagnostic."""
+    return {(d.code, d.span.line if d.span else 0, d.span.col if d.span else 0) for d in diags}
+
+
+def raised(fn, *args, **kwargs):
+    """The diagnostics of the GolscError that fn raises (fails if it raises none)."""
+    from golsc_rules.errors import GolscError
+
+    with pytest.raises(GolscError) as info:
+        fn(*args, **kwargs)
+    return info.value.diagnostics

@@ -8,6 +8,7 @@ from golsc_rules.errors import Diagnostic, GolscError, Span, error, warning
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.formula import Modality
 from golsc_rules.ir.rules import RuleLogic
+from golsc_rules.ir.sorts import infer_sorts
 from golsc_rules.ir.vocabulary import Vocabulary
 from golsc_rules.syntax import ast
 
@@ -22,7 +23,7 @@ class _Scope:
     universal: dict[str, Span] = field(default_factory=dict)
     bound: list[str] = field(default_factory=list)
     used: dict[str, Span] = field(default_factory=dict)
-    sorts: dict[str, tuple[str, Span]] = field(default_factory=dict)
+    free: dict[str, Span] = field(default_factory=dict)
     diags: list[Diagnostic] = field(default_factory=list)
     implicit: bool = False
     all_names: dict[str, Span] = field(default_factory=dict)
@@ -43,30 +44,55 @@ def build_rule_logic(rf: ast.ARuleFormula, vocab: Vocabulary
             "write `forall x, y. CONDITIONS -> must ACTION(x, y)`"))
         return None, (), scope.diags
     body = _convert(scope, formula.left, in_head=False)
-    body_vars = set(scope.used)
     heads = _heads(scope, formula.right)
-    head_vars = set(a for h in heads for a in h.atom.args) if heads else set()
-    unless = None
-    if rf.unless is not None:
-        before = set(scope.used)
-        body_sorts = dict(scope.sorts)
-        unless = _convert(scope, rf.unless, in_head=False)
-        _check_unless_vars(scope, rf.unless, before)
-        scope.sorts.update(body_sorts)
-    _check_variables(scope, heads, body_vars, head_vars, formula)
-    if any(d.severity == "error" for d in scope.diags) or body is None or heads is None:
+    unless = _convert(scope, rf.unless, in_head=False) if rf.unless is not None else None
+    if body is None or heads is None:
         return None, (), scope.diags
-    order = [v for v in F.variables(body) if v in scope.universal]
+    _check_variables(scope, body, heads, unless)
+    order = [v for v in free_variables(body) if v in scope.universal]
     for h in heads:
         order.extend(a for a in h.atom.args if a not in order)
     order.extend(v for v in scope.universal if v not in order)
-    order = list(dict.fromkeys(order))
-    sorts = tuple((v, scope.sorts[v][0]) for v in order if v in scope.sorts)
-    return RuleLogic(tuple(order), body, tuple(heads), unless), sorts, scope.diags
+    logic = RuleLogic(tuple(dict.fromkeys(order)), body, tuple(heads), unless)
+    sorts, sort_diags = infer_sorts(logic, scope.vocab)
+    scope.diags.extend(sort_diags)
+    if any(d.severity == "error" for d in scope.diags):
+        return None, (), scope.diags
+    return logic, tuple((v, sorts[v][0]) for v in logic.variables if v in sorts), scope.diags
+
+
+def _free_span(f: F.Formula, var: str) -> Span | None:
+    """The span of the first atom where `var` occurs free."""
+    stack: list[tuple[F.Formula, frozenset[str]]] = [(f, frozenset())]
+    while stack:
+        node, bound = stack.pop()
+        if isinstance(node, F.Atom) and var in node.args and var not in bound:
+            return node.span
+        if isinstance(node, F.Exists):
+            stack.append((node.body, bound | {node.var}))
+        else:
+            stack.extend((c, bound) for c in reversed(F.children(node)))
+    return None
+
+
+def free_variables(f: F.Formula) -> list[str]:
+    """Variables not bound by an `exists` around them, in order of first occurrence."""
+    out: dict[str, None] = {}
+    stack: list[tuple[F.Formula, frozenset[str]]] = [(f, frozenset())]
+    while stack:
+        node, bound = stack.pop()
+        if isinstance(node, F.Atom):
+            out.update((a, None) for a in node.args if a not in bound)
+        elif isinstance(node, F.Exists):
+            stack.append((node.body, bound | {node.var}))
+        else:
+            stack.extend((c, bound) for c in reversed(F.children(node)))
+    return list(out)
 
 
 def _declare(scope: _Scope, n: ast.Name, universal: bool) -> None:
-    if n.text in scope.universal or n.text in scope.bound:
+    # An inner `exists y` may reuse an outer name (the two-variable idiom); the prefix may not.
+    if universal and n.text in scope.universal:
         scope.diags.append(error("Q305", f"variable '{n.text}' is quantified twice", n.span,
                                  "give the inner variable another name"))
     if universal:
@@ -84,21 +110,9 @@ def _use(scope: _Scope, n: ast.Name) -> None:
                 n.span, f"add it to the prefix: forall ..., {n.text}."))
             scope.universal[n.text] = n.span  # report once
     scope.used.setdefault(n.text, n.span)
+    if n.text not in scope.bound:
+        scope.free.setdefault(n.text, n.span)
     scope.all_names.setdefault(n.text, n.span)
-
-
-def _require_sort(scope: _Scope, var: str, sort: str, span: Span) -> None:
-    seen = scope.sorts.get(var)
-    if seen is None:
-        scope.sorts[var] = (sort, span)
-        return
-    if not scope.vocab.compatible(seen[0], sort):
-        scope.diags.append(error(
-            "V203", f"'{var}' must be a {scope.vocab.sorts[sort].noun} here, but it is a "
-            f"{scope.vocab.sorts[seen[0]].noun} at {seen[1].line}:{seen[1].col}", span,
-            "no entity has both sorts: use another variable or another predicate"))
-        return
-    scope.sorts[var] = (scope.vocab.meet(seen[0], sort), seen[1])
 
 
 def _atom(scope: _Scope, a: ast.AAtom) -> F.Atom | F.Modal:
@@ -114,9 +128,6 @@ def _plain_atom(scope: _Scope, a: ast.AAtom) -> F.Atom:
     for n in a.args:
         _use(scope, n)
     atom = scope.vocab.atom(a.name, tuple(n.text for n in a.args), a.name_span or a.span)
-    pred = scope.vocab.predicates[a.name]
-    for n, sort in zip(a.args, pred.sorts):
-        _require_sort(scope, n.text, sort, n.span)
     return F.Atom(atom.pred, atom.args, a.span)
 
 
@@ -207,47 +218,29 @@ def _head(scope: _Scope, node: ast.AFormula) -> F.Modal:
                            "move disjunctions and negations into the body or an exception"))
 
 
-def _check_unless_vars(scope: _Scope, node: ast.AFormula, before: set[str]) -> None:
-    bound_inside = {n.text for q in _quants(node) for n in q.names}
-    for name, span in list(scope.used.items()):
-        if name in before or name in bound_inside:
-            continue
-        if name in scope.universal and not scope.implicit:
-            scope.diags.append(error(
-                "Q306", f"'{name}' occurs in the exception but not in the body", span,
-                f"bind it inside the exception: unless exists {name}. ..."))
-        elif scope.implicit:
-            scope.diags.append(error(
-                "Q306", f"'{name}' occurs in the exception but not in the condition", span,
-                f"write 'there is some {name} such that (...)'"))
-
-
-def _quants(node: ast.AFormula) -> list[ast.AQuant]:
-    out, stack = [], [node]
-    while stack:
-        n = stack.pop()
-        if isinstance(n, ast.AQuant):
-            out.append(n)
-            stack.append(n.body)
-        elif isinstance(n, (ast.AAnd, ast.AOr)):
-            stack.extend(n.args)
-        elif isinstance(n, (ast.AImplies, ast.AIff)):
-            stack.extend((n.left, n.right))
-        elif isinstance(n, ast.ANot):
-            stack.append(n.arg)
-    return out
-
-
-def _check_variables(scope: _Scope, heads: list[F.Modal] | None, body_vars: set[str],
-                     head_vars: set[str], formula: ast.AImplies) -> None:
+def _check_variables(scope: _Scope, body: F.Formula, heads: list[F.Modal],
+                     unless: F.Formula | None) -> None:
+    body_free = set(free_variables(body))
+    seen = body_free | {a for h in heads for a in h.atom.args}
+    if unless is not None:
+        seen |= set(free_variables(unless))
     for name, span in scope.universal.items():
-        if name not in scope.used:
+        if name not in seen and not scope.implicit:
             scope.diags.append(warning("Q303", f"variable '{name}' is quantified but never used",
                                        span, "remove it from the prefix"))
-    for name in sorted(head_vars - body_vars):
-        span = scope.used.get(name, formula.right.span)
-        scope.diags.append(error("Q302", f"'{name}' occurs in the conclusion but not in the body",
-                                 span, "every conclusion variable must be bound by a condition"))
+    for h in heads:
+        for name in dict.fromkeys(a for a in h.atom.args if a not in body_free):
+            scope.diags.append(error(
+                "Q302", f"'{name}' occurs in the conclusion but not in the body", h.span,
+                "every conclusion variable must be bound by a condition"))
+    if unless is not None:
+        for name in (v for v in free_variables(unless) if v not in body_free):
+            where = "body" if not scope.implicit else "condition"
+            fix = (f"bind it inside the exception: unless exists {name}. ..." if not scope.implicit
+                   else f"write 'there is some {name} such that (...)'")
+            scope.diags.append(error(
+                "Q306", f"'{name}' occurs in the exception but not in the {where}",
+                _free_span(unless, name) or unless.span, fix))
     names = list(scope.all_names)
     if len(names) > MAX_VARIABLES:
         third = names[MAX_VARIABLES]

@@ -96,6 +96,9 @@ def load_corpus(paths: list[Path] | None = None, vocab_paths: list[Path] | None 
         diags.extend(exc.diagnostics)
     rule_paths = [p for p in paths if p.is_file() and p.suffix != ".vocab"]
     rule_paths += find_files([p for p in paths if p.is_dir()], ".rules")
+    if not rule_paths and not find_files(paths, ".vocab"):
+        raise GolscError(error("E110", f"no .rules files found in {', '.join(map(str, paths))}",
+                               None, "pass rule files or a folder that holds some"))
     files, rules, ast_rules = [], [], []
     for path in dict.fromkeys(rule_paths):
         rf, file_diags = _load_file(path)
