@@ -57,7 +57,14 @@ def _pieces(rf: ast.ARuleFormula) -> list[str]:
             else [_wrap(body, 2, True)]
         pieces = [prefix + conj[0]] + ["& " + c for c in conj[1:]] + ["-> " + _wrap(f.right, 2)]
     if rf.unless is not None:
-        pieces.append("unless " + formula(rf.unless))
+        u = rf.unless
+        if isinstance(u, (ast.AOr, ast.AAnd)):
+            op, level = ("| ", 3) if isinstance(u, ast.AOr) else ("& ", 4)
+            parts = [_wrap(a, level, True) for a in u.args]
+            pieces.append("unless " + parts[0])
+            pieces.extend(op + p for p in parts[1:])
+        else:
+            pieces.append("unless " + formula(u))
     return pieces
 
 
@@ -82,7 +89,16 @@ def english(value: str, lead: str) -> str:
 
 
 def _comments_between(comments: tuple[ast.Comment, ...], start: int, end: int) -> list[str]:
-    return [c.text for c in comments if start <= c.span.start < end]
+    """The comments in [start, end), with one blank line where the source had blank lines."""
+    out: list[str] = []
+    last_line = None
+    for c in comments:
+        if start <= c.span.start < end:
+            if last_line is not None and c.span.line > last_line + 1:
+                out.append("")
+            out.append(c.text)
+            last_line = c.span.line
+    return out
 
 
 def format_file(tree: ast.AFile, text: str) -> str:
@@ -120,11 +136,11 @@ def _rule_lines(r: ast.ARule, comments: tuple[ast.Comment, ...]) -> list[str]:
     canonical = _canonical_order(fields)
     for start, text in inner:
         for c in _comments_between(comments, pos, start):
-            lines.append(INDENT + c)
+            lines.append(INDENT + c if c else c)
         pos = start
     lines.extend(text for _, text in canonical)
     for c in _comments_between(comments, pos, r.span.end + 1):
-        lines.append(INDENT + c)
+        lines.append(INDENT + c if c else c)
     return lines
 
 

@@ -10,11 +10,11 @@ from golsc_rules.lint.base import LintRule
 
 
 class UnterminatedString(LintRule):
-    """A quoted string has no closing quote, or contains a backslash.
+    r"""A quoted string has no closing quote, or contains a backslash.
 
     ## What it catches
     A `"` at which no string can be read: no further `"` follows in the file, or the text up to
-    the next `"` contains a backslash. Strings cannot contain `"` or `\\` at all: `\\"` is not
+    the next `"` contains a backslash. Strings cannot contain `"` or `\` at all: `\"` is not
     an escape. Because strings may span lines, a missing closing quote in the middle of a file
     usually shows up instead as E100 at the next field, where the open string ends at that
     field's opening quote; E106 is reported for the last string of a file and for backslashes.
@@ -26,7 +26,7 @@ class UnterminatedString(LintRule):
     ```
     rule TS-900 "Stop for a steady red light"
       handbook "Traffic signals > Solid red"
-      note "The handbook says \\"stop\\" at the limit line."
+      note "The handbook says \"stop\" at the limit line."
       fol forall x. FacesRed(x) -> must Stop(x)
     ```
 

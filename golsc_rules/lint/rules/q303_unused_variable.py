@@ -1,7 +1,6 @@
 """Q303: a variable is quantified but never used.
 
-Emitted by `ir/build.py`, `ir/corpus.py`; this class documents the code and makes it selectable
-(no `check`).
+Emitted by `ir/build.py`; this class documents the code and makes it selectable (no `check`).
 """
 
 from __future__ import annotations
