@@ -102,11 +102,11 @@ def test_english_and_fol_build_the_same_logic(vocab, english):
 # ---- diagnostics with their exact locations ---------------------------------------------------
 CASES = [
     # Q301: a free variable (reported once, at its first use)
-    ("forall x. Vehicle(x) & InPathOf(y, x) -> must Yield(x, y)", {("Q301", 1, 32)}),
-    # Q302: a head variable that no condition binds
-    ("forall x, y. Vehicle(x) -> must Yield(x, y)", {("Q302", 1, 41)}),
+    ("forall x. Vehicle(x) & InPathOf(y, x) -> must Yield(x, y)", {("Q301", 1, 33)}),
+    # Q302: a head variable that no condition binds (at the head)
+    ("forall x, y. Vehicle(x) -> must Yield(x, y)", {("Q302", 1, 28)}),
     ("forall x. (exists y. Stopped(y)) & Stopped(x) -> must Stop(x) & must Yield(x, y)",
-     {("Q301", 1, 79)}),
+     {("Q301", 1, 79), ("Q302", 1, 65)}),
     # Q303: quantified, never used (a warning)
     ("forall x, y. Vehicle(x) -> must Stop(x)", {("Q303", 1, 11)}),
     # Q304: three variables, reported at the third
@@ -115,22 +115,23 @@ CASES = [
      {("Q304", 1, 39)}),
     # Q305: quantified twice
     ("forall x, x. Vehicle(x) -> must Stop(x)", {("Q305", 1, 11)}),
-    ("forall x. Vehicle(x) & (exists x. Stopped(x)) -> must Stop(x)", {("Q305", 1, 32)}),
     # Q306: a variable of the exception that the body does not bind
-    ("forall x, y. Vehicle(x) -> must Stop(x) unless InPathOf(y, x)",
-     {("Q306", 1, 57), ("Q303", 1, 11)}),
+    ("forall x, y. Vehicle(x) -> must Stop(x) unless InPathOf(y, x)", {("Q306", 1, 48)}),
     ("forall x. Vehicle(x) -> must Stop(x) unless InPathOf(y, x)",
-     {("Q301", 1, 54), ("Q306", 1, 54)}),
+     {("Q301", 1, 54), ("Q306", 1, 45)}),
     # V201: unknown predicate (at the name)
     ("forall x, y. Vehicle(x) & InPathOff(y, x) -> must Yield(x, y)", {("V201", 1, 27)}),
     ("forall x. Vehicle(x) -> must Stp(x)", {("V201", 1, 30)}),
     # V202: arity
     ("forall x, y. Vehicle(x, y) & InPathOf(y, x) -> must Yield(x, y)", {("V202", 1, 14)}),
     ("forall x, y. InPathOf(y, x) -> must Yield(x)", {("V202", 1, 37)}),
-    # V203: sorts that no entity has together (at the second use)
-    ("forall x. Vehicle(x) & Pedestrian(x) -> must Stop(x)", {("V203", 1, 35)}),
-    ("forall x, y. At(x, y) & InPathOf(y, x) -> must Stop(x)", {("V203", 1, 33)}),
-    ("forall x. EmergencyMode(x) & Pedestrian(x) -> must Stop(x)", {("V203", 1, 41)}),
+    # V203: sorts that no entity has together (at the second atom)
+    ("forall x. Vehicle(x) & Pedestrian(x) -> must Stop(x)", {("V203", 1, 24)}),
+    ("forall x, y. At(x, y) & InPathOf(y, x) -> must Stop(x)", {("V203", 1, 25)}),
+    ("forall x. EmergencyMode(x) & Pedestrian(x) -> must Stop(x)", {("V203", 1, 30)}),
+    ("forall x, y. At(x, y) -> must Yield(x, y)", {("V203", 1, 31)}),
+    ("forall x. Vehicle(x) -> must Stop(x) unless Pedestrian(x)", {("V203", 1, 45)}),
+    ("forall x. Vehicle(x) & ~Pedestrian(x) -> must Stop(x)", {("V203", 1, 25)}),
     # V204: an observable concluded
     ("forall x. Vehicle(x) -> Stopped(x)", {("V204", 1, 25)}),
     ("forall x. Vehicle(x) -> must Stopped(x)", {("V204", 1, 25)}),
@@ -170,7 +171,7 @@ def test_messages(vocab):
         return fol_logic(text, vocab)[2][0]
 
     d = message("forall x. Vehicle(x) & Pedestrian(x) -> must Stop(x)")
-    assert d.message == "'x' must be a pedestrian here, but it is a vehicle at 1:19"
+    assert d.message == "'x' must be a pedestrian here, but it is a vehicle at 1:11"
     d = message("forall x, y. Vehicle(x) & InPathOff(y, x) -> must Yield(x, y)")
     assert d.message == "unknown predicate 'InPathOff'" and d.help == "did you mean 'InPathOf'?"
     d = message("forall x, y, z. InPathOf(x, y) & InPathOf(y, z) -> must Stop(x)")
@@ -182,25 +183,34 @@ def test_messages(vocab):
 def test_the_location_of_a_multi_line_formula(vocab):
     _, _, diags = fol_logic("forall x, y. Vehicle(x)\n    & Pedestrian(x)\n    -> must Yield(x, y)",
                             vocab)
-    assert codes_at(diags) == {("V203", 2, 18), ("Q302", 3, 22)}
+    assert codes_at(diags) == {("V203", 2, 7), ("Q302", 3, 8)}
 
 
 # ---- English: the same checks, implicit quantification ----------------------------------------
 @pytest.mark.parametrize("text,expected", [
-    ("If x is a vehicle, then x must yield to y.", {("Q302", 1, 41)}),
-    ("If there is some x such that (x is stopped), then x must stop.", {("Q302", 1, 31)}),
+    ("If x is a vehicle, then x must yield to y.", {("Q302", 1, 25)}),
+    ("If there is some x such that (x is stopped), then x must stop.", {("Q302", 1, 51)}),
     ("If x is stopped and y is in the path of x, then z must stop.",
      {("Q302", 1, 49), ("Q304", 1, 49)}),
     ("If x is a vehicle, then x must stop, unless y is stopped.", {("Q306", 1, 45)}),
-    ("If a pedestrian x is using its siren, then x must stop.", {("V203", 1, 17)}),
+    ("If a pedestrian x is using its siren, then x must stop.", {("V203", 1, 4)}),
     ("If x is stopped and it is not the case that x must stop, then x must stop.",
      {("V208", 1, 21)}),
-    ("If x is stopped and there is some x such that (x is in the path of x), then x must stop.",
-     {("Q305", 1, 36)}),
 ])
 def test_english_diagnostics(vocab, english, text, expected):
     _, _, diags = english_logic(text, vocab, english)
     assert codes_at(diags) == expected
+
+
+def test_an_inner_exists_may_reuse_an_outer_name(vocab, english):
+    """The two-variable idiom: `exists x` inside `forall x` shadows the outer x."""
+    fol, _, diags = fol_logic("forall x. Vehicle(x) & (exists x. Stopped(x)) -> must Stop(x)",
+                              vocab)
+    assert diags == []
+    assert fol.body == F.And((A("Vehicle", ("x",)), F.Exists("x", A("Stopped", ("x",)))))
+    eng, _, diags = english_logic("If x is a vehicle and there is some x such that (x is "
+                                  "stopped), then x must stop.", vocab, english)
+    assert diags == [] and eng == fol
 
 
 def test_english_exists(vocab, english):
@@ -247,7 +257,7 @@ def test_english_only_rule(load):
 
 def test_english_errors_are_located_in_the_file(load):
     _, diags = load(H + '  english "If x is a vehicle,\n     then x must stopp."\n')
-    assert codes_at(diags) == {("E100", 4, 21)}
+    assert codes_at(diags) == {("E100", 4, 22)}
 
 
 def test_q303_is_reported_once_for_both_forms(load):

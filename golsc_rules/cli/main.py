@@ -324,6 +324,23 @@ def lint_rules() -> None:
         typer.echo(f"{code}  {cls.severity.value:<7} {cls.name:<32} {cls.summary()}")
 
 
+# Commands of the back-end layers, each module registering its commands on `app`.
+_COMMAND_MODULES = ("golsc_rules.cli.closure_cmd", "golsc_rules.cli.prove_cmd",
+                    "golsc_rules.cli.test_cmd")
+
+
+def _register_commands() -> None:
+    import importlib
+    import importlib.util
+
+    for name in _COMMAND_MODULES:
+        if importlib.util.find_spec(name) is not None:
+            importlib.import_module(name).register(app)
+
+
+_register_commands()
+
+
 def run() -> None:
     """Entry point: user mistakes exit 1 or 2 with a message; tracebacks only with --debug."""
     try:

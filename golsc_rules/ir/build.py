@@ -23,7 +23,6 @@ class _Scope:
     universal: dict[str, Span] = field(default_factory=dict)
     bound: list[str] = field(default_factory=list)
     used: dict[str, Span] = field(default_factory=dict)
-    free: dict[str, Span] = field(default_factory=dict)
     diags: list[Diagnostic] = field(default_factory=list)
     implicit: bool = False
     all_names: dict[str, Span] = field(default_factory=dict)
@@ -110,8 +109,6 @@ def _use(scope: _Scope, n: ast.Name) -> None:
                 n.span, f"add it to the prefix: forall ..., {n.text}."))
             scope.universal[n.text] = n.span  # report once
     scope.used.setdefault(n.text, n.span)
-    if n.text not in scope.bound:
-        scope.free.setdefault(n.text, n.span)
     scope.all_names.setdefault(n.text, n.span)
 
 

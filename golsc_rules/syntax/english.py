@@ -247,7 +247,7 @@ def _parse(g: EnglishGrammar, vocab: Vocabulary, src: Source, start: int, end: i
     try:
         tree = g.parser.parse(text, start=entry)
     except UnexpectedInput as exc:
-        raise GolscError(parse_error(exc, src, start, what)) from None
+        raise GolscError(parse_error(exc, src, start, what, end)) from None
     try:
         return _ToAst(g, vocab, src, start).transform(tree)
     except VisitError as exc:

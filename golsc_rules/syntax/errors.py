@@ -33,7 +33,8 @@ def _keyword(name: str) -> str:
     return name
 
 
-def parse_error(exc: UnexpectedInput, src: Source, base: int = 0, what: str = "input") -> Diagnostic:
+def parse_error(exc: UnexpectedInput, src: Source, base: int = 0, what: str = "input",
+                stop: int | None = None) -> Diagnostic:
     """One E100/E106 diagnostic for a Lark error at offset `base` within `src`."""
     pos = base + (exc.pos_in_stream or 0)
     if isinstance(exc, UnexpectedCharacters):
@@ -44,17 +45,16 @@ def parse_error(exc: UnexpectedInput, src: Source, base: int = 0, what: str = "i
         return error("E100", f"syntax error in {what}: unexpected character {ch!r}",
                      src.span(pos, pos + 1),
                      f"expected {describe_expected(exc.allowed or set())}")
+    end = len(src.text) if stop is None else stop
     if isinstance(exc, UnexpectedEOF):
-        end = len(src.text)
         return error("E100", f"syntax error in {what}: unexpected end of input", src.span(end, end),
                      f"expected {describe_expected(set(exc.expected))}")
     if isinstance(exc, UnexpectedToken):
         tok = exc.token
         start = base + (tok.start_pos or 0)
         if tok.type == "$END":
-            end = base + len(src.text[base:])
             return error("E100", f"syntax error in {what}: unexpected end of input",
-                         src.span(min(end, len(src.text)), min(end, len(src.text))),
+                         src.span(end, end),
                          f"expected {describe_expected(exc.accepts or exc.expected)}")
         expected = exc.accepts or exc.expected
         words = [n.lower() for n in expected if n.isupper() and not n.startswith("_")]

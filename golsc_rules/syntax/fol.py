@@ -157,7 +157,7 @@ def _run(src: Source, text: str, start: str, base: int, what: str,
     try:
         tree = _parser().parse(text, start=start)
     except UnexpectedInput as exc:
-        raise GolscError(parse_error(exc, src, base, what)) from None
+        raise GolscError(parse_error(exc, src, base, what, base + len(text))) from None
     try:
         return _ToAst(src, base).transform(tree)
     except VisitError as exc:

@@ -1,0 +1,174 @@
+"""Scenes: named entities with sorts and ground observable facts, read from JSON and checked.
+
+    {"entities": {"v1": "vehicle", "p1": "pedestrian"},
+     "facts": ["InPathOf(p1, v1)", "~CanSee(v1, p1)"]}
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from golsc_rules.errors import Diagnostic, GolscError, Span, error
+from golsc_rules.ir.facts import GroundLiteral, from_fol
+from golsc_rules.ir.formula import Atom
+from golsc_rules.ir.vocabulary import Vocabulary
+from golsc_rules.syntax.fol import parse_literals
+from golsc_rules.syntax.source import Source, decode_source
+
+_ENTITY = re.compile(r"^[a-z_][A-Za-z0-9_]*$")
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Entities (name -> sort) and the reported literals, sort facts included."""
+
+    entities: tuple[tuple[str, str], ...]
+    facts: tuple[GroundLiteral, ...]
+    path: str = "<scene>"
+
+    @property
+    def sorts(self) -> dict[str, str]:
+        return dict(self.entities)
+
+    def positive(self) -> tuple[Atom, ...]:
+        return tuple(f.atom for f in self.facts if not f.negated)
+
+    def negative(self) -> tuple[Atom, ...]:
+        return tuple(f.atom for f in self.facts if f.negated)
+
+
+def sort_facts(vocab: Vocabulary, entities: dict[str, str]) -> list[GroundLiteral]:
+    """Each entity satisfies its sort predicate and those of the sort's ancestors."""
+    out = []
+    for name, sort in entities.items():
+        for s in vocab.ancestors(sort):
+            out.append(GroundLiteral(Atom(vocab.sort_predicate(s), (name,))))
+    return out
+
+
+def _locate(src: Source, needle: str, after: int = 0) -> Span:
+    at = src.text.find(needle, after)
+    return src.span(max(at, 0), max(at, 0) + len(needle))
+
+
+def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diagnostic]]:
+    """Validate a scene: JSON shape, entity names and sorts, facts, sorts of arguments,
+    a fact and its negation, and observable `exclusive` constraints."""
+    try:
+        data = json.loads(src.text)
+    except json.JSONDecodeError as exc:
+        return None, [error("E130", f"malformed JSON: {exc.msg}", src.span(exc.pos, exc.pos + 1),
+                            'a scene is {"entities": {...}, "facts": [...]}')]
+    if not isinstance(data, dict) or not isinstance(data.get("entities"), dict) \
+            or not isinstance(data.get("facts", []), list):
+        return None, [error("E131", "a scene must be an object with an \"entities\" object and "
+                            "a \"facts\" list", src.span(0, 1),
+                            '{"entities": {"v1": "vehicle"}, "facts": ["Stopped(v1)"]}')]
+    diags: list[Diagnostic] = []
+    entities: dict[str, str] = {}
+    for name, sort in data["entities"].items():
+        span = _locate(src, f'"{name}"')
+        if not isinstance(name, str) or not _ENTITY.match(name):
+            diags.append(error("E132", f"bad entity name {name!r}", span,
+                               "entity names are lower-case identifiers like v1 or p1"))
+        elif not isinstance(sort, str) or sort not in vocab.sorts:
+            import difflib
+            near = difflib.get_close_matches(str(sort), list(vocab.sorts), n=1)
+            diags.append(error("E133", f"unknown sort {sort!r} for entity {name!r}", span,
+                               f"did you mean {near[0]!r}?" if near else
+                               f"the sorts are: {', '.join(vocab.sorts)}"))
+        else:
+            entities[name] = sort
+    facts = list(sort_facts(vocab, entities))
+    pos = 0
+    for item in data.get("facts", []):
+        if not isinstance(item, str):
+            diags.append(error("E131", f"a fact must be a string, not {item!r}", src.span(0, 1),
+                               'write facts as "Pred(a, b)" or "~Pred(a, b)"'))
+            continue
+        span = _locate(src, f'"{item}"', pos)
+        pos = span.end
+        lits, d = _parse_fact(src, span, item, vocab)
+        diags.extend(d)
+        for lit in lits:
+            diags.extend(_check_fact(vocab, entities, lit))
+            facts.append(lit)
+    diags.extend(_check_consistency(vocab, facts))
+    if diags:
+        return None, diags
+    unique = tuple(dict.fromkeys(facts))
+    return Scene(tuple(entities.items()), unique, src.path), []
+
+
+def _parse_fact(src: Source, span: Span, item: str, vocab: Vocabulary
+                ) -> tuple[tuple[GroundLiteral, ...], list[Diagnostic]]:
+    try:
+        lits = parse_literals(src, span.start + 1, span.start + 1 + len(item))
+    except GolscError as exc:
+        return (), exc.diagnostics
+    if len(lits) != 1:
+        return (), [error("E134", "write one fact a string", span, "split the list")]
+    return from_fol(lits, vocab)
+
+
+def _check_fact(vocab: Vocabulary, entities: dict[str, str], lit: GroundLiteral
+                ) -> list[Diagnostic]:
+    pred = vocab.predicates[lit.atom.pred]
+    if lit.modality is not None or not pred.observable:
+        return [error("E135", f"'{lit}' is not an observable fact: scenes report observations, "
+                      "rules conclude duties", lit.span, "remove it from the scene")]
+    out = []
+    for arg, sort in zip(lit.atom.args, pred.sorts):
+        if arg not in entities:
+            out.append(error("E136", f"unknown entity {arg!r}", lit.span,
+                             f"declare it in \"entities\", e.g. \"{arg}\": \"vehicle\""))
+        elif not vocab.is_subsort(entities[arg], sort):
+            out.append(error("V203", f"{arg!r} is {_a(vocab, entities[arg])}, but {pred.name} "
+                             f"needs {_a(vocab, sort)} here", lit.span,
+                             "change the entity's sort or the fact"))
+    return out
+
+
+def _a(vocab: Vocabulary, sort: str) -> str:
+    noun = vocab.sorts[sort].noun
+    return ("an " if noun[:1] in "aeiou" else "a ") + noun
+
+
+def _check_consistency(vocab: Vocabulary, facts: list[GroundLiteral]) -> list[Diagnostic]:
+    pos = {f.atom for f in facts if not f.negated}
+    out = []
+    for f in facts:
+        if f.negated and f.atom in pos:
+            out.append(error("E137", f"the scene states both {f.atom.pred}"
+                             f"({', '.join(f.atom.args)}) and its negation", f.span,
+                             "remove one of them"))
+    for ex in vocab.exclusions:
+        if ex.left.modality is not None or ex.right.modality is not None:
+            continue
+        for a in pos:
+            if a.pred != ex.left.pred:
+                continue
+            binding = dict(zip(ex.left.args, a.args))
+            if not all(v in binding for v in ex.right.args):
+                continue
+            other = Atom(ex.right.pred, tuple(binding[v] for v in ex.right.args))
+            if other in pos:
+                out.append(error("E138", f"{a.pred}({', '.join(a.args)}) and {other.pred}"
+                                 f"({', '.join(other.args)}) exclude each other", ex.span,
+                                 "the vocabulary declares them exclusive; fix the scene"))
+    return out
+
+
+def load_scene(path: Path, vocab: Vocabulary, display: str | None = None
+               ) -> tuple[Scene | None, list[Diagnostic]]:
+    """Read and validate a scene file."""
+    try:
+        src = decode_source(path.read_bytes(), display or str(path))
+    except GolscError as exc:
+        return None, exc.diagnostics
+    except OSError as exc:
+        return None, [error("E110", f"cannot read {path}: {exc.strerror}", None, "check the path")]
+    return parse_scene(src, vocab)
