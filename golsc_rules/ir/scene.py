@@ -83,6 +83,7 @@ def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diag
         else:
             entities[name] = sort
     facts = list(sort_facts(vocab, entities))
+    reported: list[GroundLiteral] = []
     pos = 0
     for item in data.get("facts", []):
         if not isinstance(item, str):
@@ -93,10 +94,9 @@ def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diag
         pos = span.end
         lits, d = _parse_fact(src, span, item, vocab)
         diags.extend(d)
-        for lit in lits:
-            diags.extend(_check_fact(vocab, entities, lit))
-            facts.append(lit)
-    diags.extend(_check_consistency(vocab, facts))
+        reported.extend(lits)
+    facts.extend(reported)
+    diags.extend(validate_facts(vocab, entities, facts))
     if diags:
         return None, diags
     unique = tuple(dict.fromkeys(facts))
@@ -112,6 +112,16 @@ def _parse_fact(src: Source, span: Span, item: str, vocab: Vocabulary
     if len(lits) != 1:
         return (), [error("E134", "write one fact a string", span, "split the list")]
     return from_fol(lits, vocab)
+
+
+def validate_facts(vocab: Vocabulary, entities: dict[str, str], facts: list[GroundLiteral]
+                   ) -> list[Diagnostic]:
+    """Every fact observable, over declared entities of fitting sorts, and consistent."""
+    out: list[Diagnostic] = []
+    for lit in facts:
+        out.extend(_check_fact(vocab, entities, lit))
+    out.extend(_check_consistency(vocab, facts))
+    return out
 
 
 def _check_fact(vocab: Vocabulary, entities: dict[str, str], lit: GroundLiteral

@@ -265,6 +265,8 @@ def parse_english_rule(g: EnglishGrammar, vocab: Vocabulary, src: Source, start:
     return _parse(g, vocab, src, start, end, "English rule", "rule_sentence")
 
 
-def parse_english_facts(g: EnglishGrammar, vocab: Vocabulary, src: Source) -> tuple[Any, ...]:
+def parse_english_facts(g: EnglishGrammar, vocab: Vocabulary, src: Source, start: int = 0,
+                        end: int | None = None) -> tuple[Any, ...]:
     """Parse fact sentences: `p1 is a pedestrian. p1 is in the path of v1.`"""
-    return _parse(g, vocab, src, 0, len(src.text), "English facts", "fact_text")
+    stop = len(src.text) if end is None else end
+    return _parse(g, vocab, src, start, stop, "English facts", "fact_text")

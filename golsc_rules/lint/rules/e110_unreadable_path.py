@@ -1,7 +1,7 @@
 """E110: a path given to a command cannot be used.
 
-Emitted by `cli/main.py`, `ir/corpus.py`, `syntax/source.py`; this class documents the code and
-makes it selectable (no `check`).
+Emitted by `cli/main.py`, `ir/corpus.py`, `ir/scene.py`, `syntax/source.py`; this class
+documents the code and makes it selectable (no `check`).
 """
 
 from __future__ import annotations

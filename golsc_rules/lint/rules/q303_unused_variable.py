@@ -13,7 +13,8 @@ class UnusedVariable(LintRule):
     """A variable of the `forall` prefix is never used.
 
     ## What it catches
-    A variable in a FOL rule's `forall` prefix that no atom of the rule mentions.
+    A variable in a FOL rule's `forall` prefix that no atom of the rule mentions (outside an
+    `exists` that binds the same name again).
 
     ## Why it matters
     It does not change what the rule means, but it counts toward the two-variable limit (Q304),

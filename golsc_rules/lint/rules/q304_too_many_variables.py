@@ -13,8 +13,8 @@ class TooManyVariables(LintRule):
 
     ## What it catches
     A rule with more than two distinct variable names, counted over the prefix, every `exists`
-    (or `there is some`), the body, the conclusion and the exception. The location is the first
-    use of the third name.
+    (or `there is some`), the body, the conclusion and the exception; an `exists` that reuses a
+    name of the prefix does not add one. The location is the first use of the third name.
 
     ## Why it matters
     The corpus stays in the two-variable fragment of first-order logic (the paper's pair

@@ -1,4 +1,4 @@
-"""Q305: a variable is bound twice in one rule.
+"""Q305: a variable is quantified twice in the prefix.
 
 Emitted by `ir/build.py`; this class documents the code and makes it selectable (no `check`).
 """
@@ -9,27 +9,27 @@ from golsc_rules.lint.base import LintRule
 
 
 class VariableQuantifiedTwice(LintRule):
-    """A variable is bound twice in one rule.
+    """A variable is quantified twice in a rule's `forall` prefix.
 
     ## What it catches
-    A name repeated in the `forall` prefix (`forall x, x.`), or an `exists` (in English,
-    `there is some y such that`) that binds a variable the rule already uses or binds.
+    A name repeated in the `forall` prefix of a FOL rule (`forall x, x.`). An `exists` inside
+    the rule may reuse a name of the prefix: the inner variable is a new one, the usual idiom
+    of the two-variable fragment, so `unless exists y. Officer(y) & Directs(y, x)` is fine in a
+    rule over `x` and `y`.
 
     ## Why it matters
-    The inner variable shadows the outer one: the rule then says something other than it seems
-    to, since the inner `y` is another entity than the outer `y`.
+    A repeated name is a typo: the rule binds one variable where two were probably meant, and
+    what it then says about the second is lost or reported elsewhere.
 
     ## Example
     ```
-    rule RW-900 "Yield when paths cross and there is a hazard"
-      handbook "Right-of-way and intersections > Uncontrolled intersection"
-      fol forall x, y. PathsCross(x, y) & (exists y. Hazard(y, x)) -> must Yield(x, y)
+    rule TS-900 "Stop for a steady red light"
+      handbook "Traffic signals > Solid red"
+      fol forall x, x. FacesRed(x) -> must Stop(x)
     ```
 
     ## Fix
-    If the inner variable is meant to be the same entity, drop its `exists`:
-    `PathsCross(x, y) & Hazard(y, x)`. If it is another entity, the rule needs a third variable,
-    which the language does not allow (Q304): fold it into a predicate.
+    Name each variable of the prefix once: `forall x.`, or `forall x, y.` when two were meant.
     """
 
     code = "Q305"

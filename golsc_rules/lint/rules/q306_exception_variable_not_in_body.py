@@ -12,10 +12,10 @@ class ExceptionVariableNotInBody(LintRule):
     """The exception uses a variable that the condition does not bind.
 
     ## What it catches
-    A variable that first appears in the `unless` part: in FOL, a variable of the `forall`
-    prefix that the body and the conclusion do not use; in English, a variable that the
-    condition does not mention (it would be universally quantified). A variable bound inside
-    the exception, by `exists` or `there is some`, is fine.
+    A variable that occurs free in the `unless` part but not in the body (the part before `->`,
+    or before `then` in English); occurring in the conclusion does not count (Q302 is then
+    reported as well). A variable bound inside the exception, by `exists` or `there is some`,
+    is fine.
 
     ## Why it matters
     A universal variable in an exception means "for every y": the rule below would fire for

@@ -1,6 +1,7 @@
 """V203: a variable is used with sorts that no entity can have together.
 
-Emitted by `ir/sorts.py`; this class documents the code and makes it selectable (no `check`).
+Emitted by `ir/scene.py`, `ir/sorts.py`; this class documents the code and makes it selectable
+(no `check`).
 """
 
 from __future__ import annotations
@@ -13,9 +14,13 @@ class SortMismatch(LintRule):
 
     ## What it catches
     Every argument place of a predicate has a sort, and a variable takes the sort of each place
-    it fills. When two of them are declared disjoint (or have disjoint ancestors), the variable
-    can stand for no entity; the error is at the second use. Subsorts are fine: a variable used
-    as a `road_user` and as a `vehicle` is a vehicle.
+    it fills (a sort predicate such as `Vehicle(x)` narrows it too). Over `&` the sorts meet:
+    when two of them are declared disjoint (or have disjoint ancestors), the variable can stand
+    for no entity, and the error is at the second use. Over `|` they widen to the nearest common
+    ancestor (`Motorcycle(y) | Cyclist(y)` makes `y` a road user). Negated atoms and the
+    exception must fit the sorts of the rest of the rule but never narrow them, and a variable
+    bound by `exists` has sorts of its own. Subsorts are fine: a variable used as a `road_user`
+    and as a `vehicle` is a vehicle.
 
     ## Why it matters
     Such a rule can never fire. Almost always an argument order is swapped or the wrong

@@ -23,14 +23,20 @@ class NegatedNonObservable(LintRule):
 
     ## Example
     ```
-    rule RW-900 "Yield when paths cross"
-      handbook "Right-of-way and intersections > Uncontrolled intersection"
-      fol forall x, y. PathsCross(x, y) & ~must Yield(y, x) -> must Yield(x, y)
+    rule TS-900 "Stop for a steady red light"
+      handbook "Traffic signals > Solid red"
+      fol forall x. FacesRed(x) & ~(EmergencyVehicle(x) & EmergencyMode(x)) -> must Stop(x)
     ```
 
     ## Fix
-    State it as an exception: `PathsCross(x, y) -> must Yield(x, y) unless must Yield(y, x)`;
-    push a negation down to the atoms: `~A | ~B` for `~(A & B)`.
+    Say "unless this is known" with an exception:
+    ```
+    rule TS-900 "Stop for a steady red light"
+      handbook "Traffic signals > Solid red"
+      fol forall x. FacesRed(x) -> must Stop(x) unless EmergencyVehicle(x) & EmergencyMode(x)
+    ```
+    or, for explicit negation, push it down to the atoms (`~A | ~B` for `~(A & B)`). An
+    exception that names a conclusion (`unless must Yield(y, x)`) must be stratified (R414).
     """
 
     code = "V208"
