@@ -121,6 +121,16 @@ def _atom(scope: _Scope, a: ast.AAtom) -> F.Atom | F.Modal:
     return _plain_atom(scope, a)
 
 
+def _modal(scope: _Scope, modality: Modality, atom: F.Atom, span: Span, in_head: bool
+           ) -> F.Modal:
+    if not scope.vocab.predicates[atom.pred].observable:
+        return F.Modal(modality, atom, span)
+    what = "rules cannot conclude it" if in_head else "it takes no modality"
+    raise GolscError(error("V204", f"'{atom.pred}' is observable: {what}", span,
+                           "conclude an action predicate; observables come from perception"
+                           if in_head else f"write {atom.pred}(...) without a modality"))
+
+
 def _plain_atom(scope: _Scope, a: ast.AAtom) -> F.Atom:
     for n in a.args:
         _use(scope, n)
@@ -146,7 +156,7 @@ def _conv(scope: _Scope, node: ast.AFormula) -> F.Formula:
         return _atom(scope, node)
     if isinstance(node, ast.AModal):
         inner = _plain_atom(scope, node.atom)
-        return scope.vocab.modal(Modality(node.modality), inner, node.span)
+        return _modal(scope, Modality(node.modality), inner, node.span, in_head=False)
     if isinstance(node, ast.ANot):
         arg = _conv(scope, node.arg)
         if not isinstance(arg, F.Atom) or not scope.vocab.predicates[arg.pred].observable:
@@ -155,10 +165,23 @@ def _conv(scope: _Scope, node: ast.AFormula) -> F.Formula:
                 "state an exception with `unless` instead"))
         return F.Not(arg, node.span)
     if isinstance(node, ast.AImplies):
-        return F.Implies(_conv(scope, node.left), _conv(scope, node.right), node.span)
+        left = _observable_only(_conv(scope, node.left), "the premise of '->'")
+        return F.Implies(left, _conv(scope, node.right), node.span)
     if isinstance(node, ast.AIff):
-        return F.Iff(_conv(scope, node.left), _conv(scope, node.right), node.span)
+        left = _observable_only(_conv(scope, node.left), "a side of '<->'")
+        right = _observable_only(_conv(scope, node.right), "a side of '<->'")
+        return F.Iff(left, right, node.span)
     return _quant(scope, node)
+
+
+def _observable_only(f: F.Formula, where: str) -> F.Formula:
+    """A subformula that is read negated (NNF) may not mention conclusions."""
+    modal = next((n for n in F.walk(f) if isinstance(n, F.Modal)), None)
+    if modal is not None:
+        raise GolscError(error(
+            "V208", f"{where} is read negated, and only observable atoms can be negated",
+            modal.span, "state the condition on the conclusion with `unless` instead"))
+    return f
 
 
 def _quant(scope: _Scope, node: ast.AQuant) -> F.Formula:
@@ -228,7 +251,8 @@ def _check_variables(scope: _Scope, body: F.Formula, heads: list[F.Modal],
     for h in heads:
         for name in dict.fromkeys(a for a in h.atom.args if a not in body_free):
             scope.diags.append(error(
-                "Q302", f"'{name}' occurs in the conclusion but not in the body", h.span,
+                "Q302", f"'{name}' occurs in the conclusion but not in the "
+                f"{'condition' if scope.implicit else 'body'}", h.span,
                 "every conclusion variable must be bound by a condition"))
     if unless is not None:
         for name in (v for v in free_variables(unless) if v not in body_free):

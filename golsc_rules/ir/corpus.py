@@ -79,7 +79,7 @@ def load_corpus(paths: list[Path] | None = None, vocab_paths: list[Path] | None 
                 ) -> tuple[Corpus, list[Diagnostic]]:
     """Load rule files and their vocabulary; never raises for problems in the user's files."""
     paths = paths or [corpus_dir()]
-    for p in paths:
+    for p in [*paths, *(vocab_paths or [])]:
         if not p.exists():
             raise GolscError(error("E110", f"no such file or folder: {p}", None,
                                    "check the path"))
@@ -127,9 +127,14 @@ def _load_file(path: Path) -> tuple[RuleFile, list[Diagnostic]]:
                 [error("E103", "file is empty: it holds no rules", src.span(0, 0),
                        "add a `rule` block, or remove the file")])
     try:
-        return RuleFile(name, src, parse_rules_file(src)), []
+        tree = parse_rules_file(src)
     except GolscError as exc:
         return RuleFile(name, src, None), exc.diagnostics
+    if not tree.rules:
+        return (RuleFile(name, src, tree),
+                [error("E103", "file holds no rules, only comments", src.span(0, 0),
+                       "add a `rule` block, or remove the file")])
+    return RuleFile(name, src, tree), []
 
 
 def build_rule(a: ast.ARule, src: Source, vocab: Vocabulary, english: EnglishGrammar | None
@@ -161,9 +166,10 @@ def build_rule(a: ast.ARule, src: Source, vocab: Vocabulary, english: EnglishGra
     ref = forms[0]
     for kind, logic, _ in forms[1:]:
         if logic != ref[1]:
-            span = a.english[0].span if kind == "english" else a.fol[0].span
+            span = a.english[0].span if kind == "english" else a.fol[-1].span
+            what = "English and FOL forms" if kind == "english" else "two FOL forms"
             diags.append(error(
-                "R406", f"the English and FOL forms of {a.rule_id} disagree", span,
+                "R406", f"the {what} of {a.rule_id} disagree", span,
                 "make both state the same conditions in the same order; "
                 f"`golsc-rules show {a.rule_id} --as english` renders the FOL form"))
     citation = Citation(a.handbook[0].value if a.handbook else "",

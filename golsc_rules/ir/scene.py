@@ -87,7 +87,8 @@ def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diag
     pos = 0
     for item in data.get("facts", []):
         if not isinstance(item, str):
-            diags.append(error("E131", f"a fact must be a string, not {item!r}", src.span(0, 1),
+            diags.append(error("E131", f"a fact must be a string, not {item!r}",
+                               _locate(src, json.dumps(item), pos),
                                'write facts as "Pred(a, b)" or "~Pred(a, b)"'))
             continue
         span = _locate(src, f'"{item}"', pos)
@@ -134,7 +135,7 @@ def _check_fact(vocab: Vocabulary, entities: dict[str, str], lit: GroundLiteral
     for arg, sort in zip(lit.atom.args, pred.sorts):
         if arg not in entities:
             out.append(error("E136", f"unknown entity {arg!r}", lit.span,
-                             f"declare it in \"entities\", e.g. \"{arg}\": \"vehicle\""))
+                             f"declare it in \"entities\", e.g. \"{arg}\": \"{sort}\""))
         elif not vocab.is_subsort(entities[arg], sort):
             out.append(error("V203", f"{arg!r} is {_a(vocab, entities[arg])}, but {pred.name} "
                              f"needs {_a(vocab, sort)} here", lit.span,
@@ -155,20 +156,25 @@ def _check_consistency(vocab: Vocabulary, facts: list[GroundLiteral]) -> list[Di
             out.append(error("E137", f"the scene states both {f.atom.pred}"
                              f"({', '.join(f.atom.args)}) and its negation", f.span,
                              "remove one of them"))
+    spans = {f.atom: f.span for f in facts if not f.negated}
+    reported: set[frozenset[Atom]] = set()
     for ex in vocab.exclusions:
         if ex.left.modality is not None or ex.right.modality is not None:
             continue
-        for a in pos:
+        for a in sorted(pos, key=str):
             if a.pred != ex.left.pred:
                 continue
             binding = dict(zip(ex.left.args, a.args))
             if not all(v in binding for v in ex.right.args):
                 continue
             other = Atom(ex.right.pred, tuple(binding[v] for v in ex.right.args))
-            if other in pos:
-                out.append(error("E138", f"{a.pred}({', '.join(a.args)}) and {other.pred}"
-                                 f"({', '.join(other.args)}) exclude each other", ex.span,
-                                 "the vocabulary declares them exclusive; fix the scene"))
+            if other in pos and frozenset((a, other)) not in reported:
+                reported.add(frozenset((a, other)))
+                where = f" (declared at {ex.span})" if ex.span else ""
+                out.append(error("E138", f"{other.pred}({', '.join(other.args)}) and {a.pred}"
+                                 f"({', '.join(a.args)}) exclude each other{where}",
+                                 spans.get(other) or spans.get(a),
+                                 "the vocabulary declares them exclusive; remove one"))
     return out
 
 

@@ -202,6 +202,7 @@ def parse_template(text: str, arity: int, kind: str, span: Span) -> Template:
 class _Builder:
     def __init__(self) -> None:
         self.sorts: dict[str, Sort] = {}
+        self.parent_spans: dict[str, Span] = {}
         self.preds: dict[str, Predicate] = {}
         self.disjoint: set[frozenset[str]] = set()
         self.exclusive: list[ExclusiveDecl] = []
@@ -220,25 +221,36 @@ class _Builder:
                                    f"first declared at {self.sorts[d.name].span}"))
         pred = camel(d.name)
         self.sorts[d.name] = Sort(d.name, d.parent, d.noun, pred, d.span)
+        if d.parent_span is not None:
+            self.parent_spans[d.name] = d.parent_span
         noun = d.noun
         template = Template((0, "is", article(noun), *noun.split()))
         self.preds[pred] = Predicate(pred, "observable", (d.name,), template,
                                      f"the entity is {article(noun)} {noun}", None, d.name, d.span)
 
     def check_sorts(self) -> None:
-        for s in self.sorts.values():
-            if s.parent is not None and s.parent not in self.sorts:
-                self.diags.append(error("V211", f"unknown sort '{s.parent}'", s.span,
-                                        self._sort_hint(s.parent)))
         for s in list(self.sorts.values()):
-            seen, cur = [], s.name
-            while cur in self.sorts and cur not in seen:
-                seen.append(cur)
-                cur = self.sorts[cur].parent  # type: ignore[assignment]
-            if cur in seen:
-                self.diags.append(error("V215", f"sort '{s.name}' is its own ancestor", s.span,
-                                        "break the cycle in the '<' parents"))
+            if s.parent is not None and s.parent not in self.sorts:
+                self.diags.append(error("V211", f"unknown sort '{s.parent}'",
+                                        self.parent_spans.get(s.name, s.span),
+                                        self._sort_hint(s.parent)))
                 self.sorts[s.name] = Sort(s.name, None, s.noun, s.predicate, s.span)
+        on_cycle: list[str] = []
+        for s in self.sorts.values():
+            seen, cur = [], s.name
+            while cur is not None and cur not in seen:
+                seen.append(cur)
+                cur = self.sorts[cur].parent
+            if cur == s.name:
+                on_cycle.append(s.name)
+        for name in on_cycle:
+            s = self.sorts[name]
+            self.diags.append(error("V215", f"sort '{name}' is its own ancestor",
+                                    self.parent_spans.get(name, s.span),
+                                    "break the cycle in the '<' parents"))
+        for name in on_cycle:
+            s = self.sorts[name]
+            self.sorts[name] = Sort(s.name, None, s.noun, s.predicate, s.span)
 
     def _sort_hint(self, name: str) -> str:
         found = difflib.get_close_matches(name, list(self.sorts), n=1)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from golsc_rules.errors import GolscError, error
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.rules import RuleLogic
 from golsc_rules.ir.vocabulary import Vocabulary, article
@@ -44,8 +43,11 @@ def condition_text(vocab: Vocabulary, f: F.Formula) -> str:
         return " or ".join(condition_text(vocab, a) for a in f.args)
     if isinstance(f, F.Exists):
         return f"there is some {f.var} such that ({condition_text(vocab, f.body)})"
-    raise GolscError(error("R413", "English has no form for '->' or '<->' inside a condition",
-                           f.span, "rewrite the condition with and, or and not"))
+    if isinstance(f, F.Implies):
+        return f"(if {condition_text(vocab, f.left)} then {condition_text(vocab, f.right)})"
+    if isinstance(f, F.Iff):
+        return f"({condition_text(vocab, f.left)} if and only if {condition_text(vocab, f.right)})"
+    raise TypeError(f"not a formula: {f!r}")
 
 
 def _conj_items(vocab: Vocabulary, args: tuple[F.Formula, ...]) -> list[str]:

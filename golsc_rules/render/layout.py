@@ -131,16 +131,16 @@ def _rule_lines(r: ast.ARule, comments: tuple[ast.Comment, ...]) -> list[str]:
     for s in r.english:
         fields.append((s.span.start, english(s.value, f"{INDENT}english ")))
     lines = [f'rule {r.rule_id} "{r.title.value}"']
-    pos = r.title.span.end
+    pos = r.span.start
     inner = sorted(fields, key=lambda kv: kv[0])
     canonical = _canonical_order(fields)
     for start, text in inner:
         for c in _comments_between(comments, pos, start):
             lines.append(INDENT + c if c else c)
         pos = start
-    lines.extend(text for _, text in canonical)
     for c in _comments_between(comments, pos, r.span.end + 1):
         lines.append(INDENT + c if c else c)
+    lines.extend(text for _, text in canonical)
     return lines
 
 

@@ -17,7 +17,7 @@ from golsc_rules.errors import GolscError, Span, error
 from golsc_rules.ir.vocabulary import Predicate, Vocabulary
 from golsc_rules.syntax import ast
 from golsc_rules.syntax.errors import parse_error
-from golsc_rules.syntax.source import Source
+from golsc_rules.syntax.source import Source, check_depth
 
 _FIXED = r'''
 rule_sentence: "if" cond "," "then" heads unless? "."
@@ -29,6 +29,8 @@ cond: conj ("or" conj)*
 conj: item ("and" item)*
 ?item: literal
      | "(" cond ")"
+     | "(" "if" cond "then" cond ")"                         -> implies_item
+     | "(" cond "if" "and" "only" "if" cond ")"              -> iff_item
      | "there" "is" "some" NAME "such" "that" "(" cond ")"  -> exists_item
 ?literal: pos
         | "it" "is" "not" "the" "case" "that" pos         -> neg_literal
@@ -208,6 +210,14 @@ class _ToAst(Transformer[Token, Any]):
         return items[0] if len(items) == 1 else ast.AOr(tuple(items), self._ms(meta))
 
     @v_args(meta=True)
+    def implies_item(self, meta: Any, items: list[Any]) -> ast.AImplies:
+        return ast.AImplies(items[0], items[1], self._ms(meta))
+
+    @v_args(meta=True)
+    def iff_item(self, meta: Any, items: list[Any]) -> ast.AIff:
+        return ast.AIff(items[0], items[1], self._ms(meta))
+
+    @v_args(meta=True)
     def exists_item(self, meta: Any, items: list[Any]) -> ast.AQuant:
         return ast.AQuant("exists", (self._name(items[0]),), items[1], self._ms(meta))
 
@@ -243,6 +253,7 @@ def _lower_starts(text: str) -> str:
 
 def _parse(g: EnglishGrammar, vocab: Vocabulary, src: Source, start: int, end: int,
            what: str, entry: str) -> Any:
+    check_depth(src, start, end, strings=False)
     text = _lower_starts(src.text[start:end])
     try:
         tree = g.parser.parse(text, start=entry)

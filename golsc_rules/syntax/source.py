@@ -63,8 +63,8 @@ def decode_source(data: bytes, name: str) -> Source:
     whole = Span(name, 1, 1, 1, 1)
     if len(data) > MAX_BYTES:
         raise GolscError(error(
-            "E105", f"file is too large: {len(data) / 1e6:.1f} MB, the limit is "
-            f"{MAX_BYTES / 1e6:.1f} MB", whole, "split the rules over several files"))
+            "E105", f"file is too large: {len(data) / 2**20:.1f} MiB, the limit is "
+            f"{MAX_BYTES / 2**20:.0f} MiB", whole, "split the rules over several files"))
     if b"\x00" in data:
         at = data.index(b"\x00")
         src = Source.of(name, data[:at].decode("utf-8", "replace"))
@@ -83,11 +83,15 @@ def decode_source(data: bytes, name: str) -> Source:
     return Source.of(name, text)
 
 
-def check_depth(src: Source) -> None:
+def check_depth(src: Source, start: int = 0, end: int | None = None, strings: bool = True
+                ) -> None:
     """Refuse formulas nested deeper than MAX_DEPTH, before any parser recurses into them."""
     depth = 0
     in_string = in_comment = False
-    for i, ch in enumerate(src.text):
+    for i in range(start, len(src.text) if end is None else end):
+        ch = src.text[i]
+        if not strings and ch == '"':
+            continue
         if in_comment:
             in_comment = ch != "\n"
         elif in_string:

@@ -13,8 +13,8 @@ class InvalidSyntax(LintRule):
     """A file, formula or English sentence does not follow the grammar.
 
     ## What it catches
-    Text the parser cannot read, in a rule file, a vocabulary file, an English rule sentence or a
-    list of facts:
+    Text the parser cannot read, in a rule file, a vocabulary file, a test file (`*.tests`), an
+    English rule sentence or a list of facts:
 
     - an unexpected character, e.g. `=>` where `->` is meant;
     - an unexpected word or token: a misspelt keyword (`handbok`), a missing operand

@@ -14,7 +14,8 @@ class UnreadablePath(LintRule):
 
     ## What it catches
     - a path that does not exist (`golsc-rules lint corpus/rule`);
-    - a file that cannot be read (permissions), or a folder where a file is expected;
+    - a file that cannot be read (permissions), or a folder where a file is expected (a rule,
+      vocabulary or scene file);
     - paths that hold no `.rules` files (nor `.vocab` files) at all.
 
     These diagnostics have no location. When a path given on the command line is unusable, the

@@ -12,7 +12,8 @@ class MalformedFact(LintRule):
     """A fact or goal is not one plain literal.
 
     ## What it catches
-    In scene descriptions and goals (`golsc-rules facts`, in English or FOL):
+    In facts and goals (`golsc-rules facts`, the `scene "..."` sentences of a test case), in
+    English or FOL:
 
     - an English fact sentence whose `it is not the case that` covers more than one literal,
       such as a sort phrase that introduces its subject (`... that a pedestrian p1 is in the

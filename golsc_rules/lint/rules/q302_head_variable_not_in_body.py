@@ -1,6 +1,7 @@
 """Q302: a variable of the conclusion does not occur in the condition.
 
-Emitted by `ir/build.py`; this class documents the code and makes it selectable (no `check`).
+Emitted by `ir/build.py`, `ir/program.py`; this class documents the code and makes it selectable
+(no `check`).
 """
 
 from __future__ import annotations
@@ -13,7 +14,8 @@ class HeadVariableNotInBody(LintRule):
 
     ## What it catches
     A variable in a conclusion atom that no atom of the body (the part before `->`, or before
-    `then` in English) mentions. Occurring only in the exception does not count.
+    `then` in English) mentions. Occurring only in the exception does not count. The back ends
+    also report it for a variable that one alternative (`|`) of the condition leaves unbound.
 
     ## Why it matters
     Nothing in the rule says who that variable is, so the rule would bind it to every entity of

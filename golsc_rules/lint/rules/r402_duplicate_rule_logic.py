@@ -22,10 +22,12 @@ class DuplicateRuleLogic(LintRule):
 
     ## Example
     ```
-    rule PD-003 "Yield to a pedestrian in a crosswalk"
-      fol forall x, y. InCrosswalk(y) & InPathOf(y, x) -> must Yield(x, y)
-    rule PD-004 "Due care at crosswalks"
-      english "If y is in a crosswalk and y is in the path of x, then x must yield to y."
+    rule PD-003 "Yield to a pedestrian in the path"
+      handbook "Pedestrians and crosswalks > Crosswalks"
+      fol forall x, y. Pedestrian(y) & InPathOf(y, x) -> must Yield(x, y)
+    rule PD-004 "Due care for pedestrians"
+      handbook "Pedestrians and crosswalks > Crosswalks"
+      english "If y is a pedestrian and y is in the path of x, then x must yield to y."
     ```
 
     ## Fix

@@ -15,7 +15,8 @@ class UnknownPredicate(LintRule):
     ## What it catches
     An atom whose name is none of the vocabulary's observables, actions or sort predicates, nor
     a modal name of a declared action (`MustYield`, `MustNotOvertake`, `MayProceed`,
-    `ShouldSlow`): in a rule, in an `exclusive` constraint, or in a fact or goal. The help line
+    `ShouldSlow`): in a rule, in an `exclusive` constraint, or in a fact or goal (of a scene or
+    a test case too). The help line
     suggests the closest declared name.
 
     ## Why it matters

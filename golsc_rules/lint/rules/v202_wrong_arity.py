@@ -14,7 +14,8 @@ class WrongArity(LintRule):
 
     ## What it catches
     An atom with more or fewer arguments than its declaration has, in a rule, an `exclusive`
-    constraint, or a fact or goal. Sort predicates take one argument.
+    constraint, or a fact or goal (of a scene or a test case too). Sort predicates take one
+    argument.
 
     ## Why it matters
     The argument places carry the sorts and the English reading; `PathsCross(x)` has no

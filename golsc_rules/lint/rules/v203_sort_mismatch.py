@@ -22,6 +22,9 @@ class SortMismatch(LintRule):
     bound by `exists` has sorts of its own. Subsorts are fine: a variable used as a `road_user`
     and as a `vehicle` is a vehicle.
 
+    In a scene or test case, the same code reports a fact whose entity's declared sort does not
+    fit the argument place (`Directs(v1, p1)` with `v1` a vehicle).
+
     ## Why it matters
     Such a rule can never fire. Almost always an argument order is swapped or the wrong
     variable was written.

@@ -1,6 +1,7 @@
 """V208: something other than an observable atom is negated.
 
-Emitted by `ir/build.py`; this class documents the code and makes it selectable (no `check`).
+Emitted by `ir/build.py`, `ir/program.py`; this class documents the code and makes it selectable
+(no `check`).
 """
 
 from __future__ import annotations
@@ -14,7 +15,8 @@ class NegatedNonObservable(LintRule):
     ## What it catches
     `~` (also `not`, `¬`; in English `it is not the case that`) in a body or exception over a
     modal atom (`~must Yield(y, x)`), over a compound formula (`~(A & B)`) or over an
-    `exists`.
+    `exists`. The back ends also report a negation that reaches anything but an observable
+    atom through `->` or `<->`.
 
     ## Why it matters
     `~` is explicit negation: it holds when perception reports the atom false. Conclusions are

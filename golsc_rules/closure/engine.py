@@ -1,0 +1,354 @@
+"""The closure engine: compiled semi-naive forward chaining over the lowered program.
+
+`compile_program(corpus_or_rules)` lowers the rules once (`golsc_rules.ir.program`) and keeps a
+cache of compiled join plans (`closure.plan`); `Engine.closure(scene)` computes Cn(scene + rules),
+the perfect model of the stratified program, component by component in a topological order of
+the dependency graph: a non-recursive component takes one pass over its clauses, a recursive one
+iterates semi-naively (each round joins only from the atoms the previous round added). Negation
+as failure reads exception auxiliaries of lower, completed components. Every derived atom keeps
+the first derivation found: its clause and the values of the clause variables, from which
+`Closure.derivation` rebuilds the rule id, the ground premises and the exceptions checked absent.
+Output is sorted; derivations depend only on the program and on the order of the scene's facts.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+
+from golsc_rules.ir.corpus import Corpus
+from golsc_rules.ir.facts import GroundLiteral
+from golsc_rules.ir.program import Kind, Lit, Program, is_auxiliary, lower
+from golsc_rules.ir.rules import Rule
+from golsc_rules.ir.scene import Scene
+from golsc_rules.ir.vocabulary import Vocabulary
+from golsc_rules.closure.plan import Plan, compile_plan
+
+Key = object  # a value (arity 1), a tuple of values, or () (arity 0)
+Relations = dict[str, dict]
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """How a derived atom follows: the rule, the ground premises, the exceptions found absent."""
+
+    atom: Lit
+    rule_id: str
+    premises: tuple[Lit, ...]
+    absent: tuple[Lit, ...]
+
+
+def to_key(args: tuple[str, ...]) -> Key:
+    return args[0] if len(args) == 1 else tuple(args)
+
+
+def from_key(key: Key, arity: int) -> tuple[str, ...]:
+    return (key,) if arity == 1 else key  # type: ignore[return-value]
+
+
+def _fact_key(lit: GroundLiteral | Lit) -> tuple[str, Key]:
+    if isinstance(lit, Lit):
+        return lit.name, to_key(lit.args)
+    name = ("~" if lit.negated else "") + lit.atom.pred
+    return name, to_key(lit.atom.args)
+
+
+@dataclass(frozen=True)
+class _Component:
+    """Derived predicates evaluated together, and the clauses that define them."""
+
+    preds: tuple[str, ...]
+    exit_clauses: tuple[int, ...]  # bodies without predicates of the component
+    rec_clauses: tuple[tuple[int, tuple[int, ...]], ...]  # clause, positions of component preds
+
+
+class _State:
+    """Relations and lazily built hash indexes; copy-on-write for `Engine.extend`."""
+
+    def __init__(self, relations: Relations, arity: dict[str, int]) -> None:
+        self.R = relations
+        self.arity = arity
+        self.indexes: dict[tuple[str, tuple[int, ...]], dict] = {}
+        self.owned: set[str] | None = None  # None: everything is ours
+
+    def index(self, pred: str, positions: tuple[int, ...]) -> dict:
+        found = self.indexes.get((pred, positions))
+        if found is None:
+            found = self.indexes[(pred, positions)] = {}
+            _fill(found, self.R.get(pred, {}), self.arity.get(pred, 0), positions)
+        return found
+
+    def own(self, pred: str) -> None:
+        """Before writing `pred` in a copy: copy its relation, drop its (shared) indexes."""
+        if self.owned is None or pred in self.owned:
+            return
+        self.owned.add(pred)
+        self.R[pred] = dict(self.R.get(pred, {}))
+        for key in [k for k in self.indexes if k[0] == pred]:
+            del self.indexes[key]
+
+    def added(self, pred: str, keys: list) -> None:
+        arity = self.arity.get(pred, 0)
+        for (name, positions), index in self.indexes.items():
+            if name == pred:
+                _fill(index, dict.fromkeys(keys), arity, positions)
+
+    def copy(self) -> _State:
+        out = _State(dict(self.R), self.arity)
+        out.indexes = dict(self.indexes)
+        out.owned = set()
+        return out
+
+
+def _fill(index: dict, keys: Iterable, arity: int, positions: tuple[int, ...]) -> None:
+    if arity == 2 and positions == (0,):
+        for a, b in keys:
+            index.setdefault(a, []).append(b)
+    elif arity == 2 and positions == (1,):
+        for a, b in keys:
+            index.setdefault(b, []).append(a)
+    else:
+        free = [i for i in range(arity) if i not in positions]
+        for key in keys:
+            args = from_key(key, arity)
+            bound = to_key(tuple(args[i] for i in positions))
+            index.setdefault(bound, []).append(to_key(tuple(args[i] for i in free)))
+
+
+class Closure:
+    """Cn(facts + rules): every derived ground atom with one derivation. Read-only."""
+
+    def __init__(self, engine: Engine, facts: tuple[tuple[str, Key], ...], state: _State,
+                 recomputed: bool = False) -> None:
+        self.engine = engine
+        self.facts = facts
+        self._state = state
+        self.recomputed = recomputed  # set by `Engine.extend` when it fell back
+
+    def _derived(self, hidden: bool) -> Iterator[tuple[str, Key]]:
+        for pred in self.engine.program.derived:
+            if hidden or not is_auxiliary(pred):
+                for key in self._state.R.get(pred, ()):
+                    yield pred, key
+
+    def atoms(self, hidden: bool = False) -> tuple[Lit, ...]:
+        """The derived atoms, sorted (exception auxiliaries only with `hidden`)."""
+        arity = self._state.arity
+        out = [Lit(p, from_key(k, arity[p]), Kind.DERIVED) for p, k in self._derived(hidden)]
+        return tuple(sorted(out, key=lambda a: (a.pred, a.args)))
+
+    def __len__(self) -> int:
+        return sum(1 for _ in self._derived(False))
+
+    def __contains__(self, atom: object) -> bool:
+        lit = self.engine.parse_atom(atom) if isinstance(atom, str) else atom
+        if not isinstance(lit, Lit):
+            return False
+        return to_key(lit.args) in self._state.R.get(lit.name, ())
+
+    def derivation(self, atom: Lit | str) -> Derivation | None:
+        """The derivation kept for a derived atom; None if it is not derived."""
+        lit = self.engine.parse_atom(atom) if isinstance(atom, str) else atom
+        if lit.kind is not Kind.DERIVED or lit.naf:
+            return None
+        found = self._state.R.get(lit.pred, {}).get(to_key(lit.args))
+        if found is None:
+            return None
+        ci, values = found
+        clause = self.engine.program.clauses[ci]
+        env = dict(zip(clause.variables, values))
+        ground = [Lit(b.pred, tuple(env[a] for a in b.args), b.kind, b.naf) for b in clause.body]
+        return Derivation(Lit(lit.pred, lit.args, Kind.DERIVED), clause.rule_id,
+                          tuple(g for g in ground if not g.naf), tuple(g for g in ground if g.naf))
+
+    def derivations(self, hidden: bool = False) -> tuple[Derivation, ...]:
+        """One derivation per derived atom, sorted by atom."""
+        return tuple(self.derivation(a) for a in self.atoms(hidden))  # type: ignore[misc]
+
+
+class Engine:
+    """A compiled program: lower once, then compute closures of many scenes."""
+
+    def __init__(self, program: Program, vocab: Vocabulary | None = None) -> None:
+        self.program = program
+        self.vocab = vocab
+        self._big = frozenset(vocab.sort_predicate(s) for s in vocab.sorts) if vocab else ()
+        self._plans: dict[tuple[int, int], Plan] = {}
+        self._arity = _arities(program)
+        self._components = _components(program)
+        self._positive = [tuple(i for i, b in enumerate(c.body) if not b.naf)
+                          for c in program.clauses]
+        self._needs = [tuple(dict.fromkeys(c.body[i].name for i in pos))
+                       for c, pos in zip(program.clauses, self._positive)]
+        self._inputs = frozenset(program.inputs())
+        self._naf = frozenset(b.name for c in program.clauses for b in c.body if b.naf)
+        self._derived = frozenset(program.derived)
+
+    # ---- public ----------------------------------------------------------------------------
+    def closure(self, scene: Scene | Iterable[GroundLiteral | Lit]) -> Closure:
+        """Cn(scene + rules): the perfect model, with one derivation per derived atom."""
+        facts = scene.facts if isinstance(scene, Scene) else scene
+        return self._compute(tuple(_fact_key(f) for f in facts))
+
+    def extend(self, closure: Closure, new_facts: Iterable[GroundLiteral | Lit]) -> Closure:
+        """The closure of closure.facts + new_facts, computed from the new atoms only.
+
+        Semi-naive: each component joins only from the atoms added so far (new facts, then new
+        conclusions). This is exact for the monotone part of the program. When new atoms reach
+        an exception (an `_unless_` auxiliary gains an atom), a conclusion derived before may
+        no longer hold; then the closure is recomputed from all the facts, and the result says
+        so (`Closure.recomputed`). New entities need their sort facts among `new_facts`.
+        """
+        keys = tuple(_fact_key(f) for f in new_facts)
+        state = closure._state.copy()
+        delta: dict[str, list] = {}
+        for name, key in keys:
+            if name in self._inputs and key not in state.R.get(name, ()):
+                state.own(name)
+                if key not in state.R[name]:
+                    state.R[name][key] = None
+                    delta.setdefault(name, []).append(key)
+        for name, new in delta.items():
+            state.added(name, new)
+        everything = closure.facts + keys
+        for comp in self._components:
+            if self._incremental(state, comp, delta):
+                recomputed = self._compute(everything)
+                return Closure(self, everything, recomputed._state, recomputed=True)
+        return Closure(self, everything, state)
+
+    def parse_atom(self, text: str) -> Lit:
+        """`MustYield(v1, p1)` -> a ground derived literal."""
+        name, _, rest = text.strip().partition("(")
+        name = name.strip()
+        args = tuple(a.strip() for a in rest.rstrip().rstrip(")").split(",") if a.strip())
+        if name.startswith("~"):
+            return Lit(name[1:], args, Kind.REPORTED_FALSE)
+        return Lit(name, args, Kind.DERIVED if name in self._derived else Kind.OBSERVABLE)
+
+    def plan(self, clause: int, driver: int) -> Plan:
+        """The compiled join of a clause driven by one of its body literals (cached)."""
+        found = self._plans.get((clause, driver))
+        if found is None:
+            found = self._plans[(clause, driver)] = compile_plan(
+                self.program.clauses[clause], clause, driver, self._big)
+        return found
+
+    # ---- evaluation ------------------------------------------------------------------------
+    def _compute(self, keys: tuple[tuple[str, Key], ...]) -> Closure:
+        state = self._initial(keys)
+        for comp in self._components:
+            self._full(state, comp)
+        return Closure(self, keys, state)
+
+    def _initial(self, keys: tuple[tuple[str, Key], ...]) -> _State:
+        relations: Relations = {name: {} for name in self._inputs}
+        for pred in self.program.derived:
+            relations[pred] = {}
+        inputs = self._inputs
+        for name, key in keys:
+            if name in inputs:
+                relations[name][key] = None
+        return _State(relations, self._arity)
+
+    def _run(self, state: _State, ci: int, driver: int, source: Iterable) -> list:
+        head = self.program.clauses[ci].head.name
+        state.own(head)
+        new = self.plan(ci, driver).fn(state.R, state.index, source, ci)
+        if new:
+            state.added(head, new)
+        return new
+
+    def _full(self, state: _State, comp: _Component) -> None:
+        R = state.R
+        for ci in comp.exit_clauses:
+            needs = self._needs[ci]
+            if all(R[p] for p in needs):
+                positive = self._positive[ci]
+                body = self.program.clauses[ci].body
+                driver = min(positive, key=lambda i: len(R[body[i].name]))
+                self._run(state, ci, driver, R[body[driver].name])
+        if comp.rec_clauses:
+            delta = {p: list(R[p]) for p in comp.preds if R[p]}
+            self._rounds(state, comp, delta)
+
+    def _rounds(self, state: _State, comp: _Component, delta: dict[str, list]
+                ) -> dict[str, list]:
+        """Semi-naive rounds over the recursive clauses; returns every atom added."""
+        added: dict[str, list] = {}
+        while delta:
+            new_delta: dict[str, list] = {}
+            for ci, positions in comp.rec_clauses:
+                body = self.program.clauses[ci].body
+                if not all(state.R[p] for p in self._needs[ci]):
+                    continue
+                for j in positions:
+                    d = delta.get(body[j].name)
+                    if d:
+                        new = self._run(state, ci, j, d)
+                        if new:
+                            new_delta.setdefault(self.program.clauses[ci].head.name, []) \
+                                .extend(new)
+            for p, new in new_delta.items():
+                added.setdefault(p, []).extend(new)
+            delta = new_delta
+        return added
+
+    def _incremental(self, state: _State, comp: _Component, delta: dict[str, list]) -> bool:
+        """Propagate `delta` into one component; True when an exception gained an atom."""
+        R = state.R
+        fresh: dict[str, list] = {}
+        for ci in comp.exit_clauses + tuple(ci for ci, _ in comp.rec_clauses):
+            body = self.program.clauses[ci].body
+            if not all(R[p] for p in self._needs[ci]):
+                continue
+            for j in self._positive[ci]:
+                name = body[j].name
+                if name in delta and name not in comp.preds:
+                    new = self._run(state, ci, j, delta[name])
+                    if new:
+                        fresh.setdefault(self.program.clauses[ci].head.name, []).extend(new)
+        if comp.rec_clauses and fresh:
+            more = self._rounds(state, comp, {p: list(v) for p, v in fresh.items()})
+            for p, new in more.items():
+                fresh.setdefault(p, []).extend(new)
+        for p, new in fresh.items():
+            delta.setdefault(p, []).extend(new)
+        return any(p in self._naf for p in fresh)
+
+
+def _arities(program: Program) -> dict[str, int]:
+    out: dict[str, int] = {}
+    for c in program.clauses:
+        for lit in (c.head, *c.body):
+            out.setdefault(lit.name, len(lit.args))
+    return out
+
+
+def _components(program: Program) -> tuple[_Component, ...]:
+    heads: dict[str, list[int]] = {}
+    for i, c in enumerate(program.clauses):
+        heads.setdefault(c.head.name, []).append(i)
+    out = []
+    for preds in program.components:
+        members = set(preds)
+        exits, recs = [], []
+        for ci in sorted(i for p in preds for i in heads.get(p, [])):
+            body = program.clauses[ci].body
+            inside = tuple(j for j, b in enumerate(body) if not b.naf and b.name in members)
+            if inside:
+                recs.append((ci, inside))
+            else:
+                exits.append(ci)
+        out.append(_Component(tuple(preds), tuple(exits), tuple(recs)))
+    return tuple(out)
+
+
+def compile_program(source: Corpus | Iterable[Rule] | Program,
+                    vocab: Vocabulary | None = None) -> Engine:
+    """Lower and prepare a corpus, rules or a program once; closures then reuse its plans."""
+    if isinstance(source, Corpus):
+        return Engine(lower(source.rules, source.vocabulary), source.vocabulary)
+    if isinstance(source, Program):
+        return Engine(source, vocab)
+    return Engine(lower(list(source), vocab), vocab)

@@ -1,0 +1,426 @@
+"""Lowering of IR rules to a stratified normal logic program, shared by every back end.
+
+The closure engine, the ASP export and the Z3 encoding all read this program, so they agree on
+what a rule means (docs/semantics.md). API (stable):
+
+``lower(rules, vocab=None) -> Program``
+    One `Clause` per (body disjunct, head modal atom). Raises `GolscError` with located
+    diagnostics for what has no reading as a normal program (V208: a negation that does not
+    end on an observable atom after NNF, or a negated `exists`; R414: a cycle through an
+    exception; Q302/Q306: a variable that nothing binds). Pass the vocabulary whenever you
+    have it: it adds the sort guards described below and checks that negated atoms are
+    observable.
+
+``Lit(pred, args, kind, naf=False)``
+    ``kind`` is `Kind.OBSERVABLE` (``P(x)``: the scene reports P true),
+    `Kind.REPORTED_FALSE` (``~P(x)``: the scene reports P false; ``Lit.name`` is ``"~P"``) or
+    `Kind.DERIVED` (a modal atom named like ``MustYield``, or an exception auxiliary
+    ``_unless_<RULE>_<n>``). ``naf=True`` is negation as failure ("not known"); lowering puts
+    it only on exception auxiliaries. ``Lit.name`` is the program predicate: observables and
+    their reported-false twins are two closed-world predicates of the scene.
+
+``Clause(head, body, rule_id)``
+    ``head :- body`` with variables as strings. Every clause is *safe*: each variable of the
+    head and of a `naf` literal occurs in a positive body literal.
+
+``Program(clauses, strata, components, auxiliaries)``
+    ``strata``: the derived predicates of each stratum, lowest first (negation as failure only
+    looks down). ``components``: the strongly connected components of the positive dependency
+    graph in a topological order (a refinement of the strata; a component that is not recursive
+    needs one pass). ``auxiliaries``: what each ``_unless_`` predicate stands for.
+
+How a rule is lowered:
+
+- the body goes to negation normal form (``->``, ``<->`` and ``~`` over compounds pushed down;
+  ``~~A`` is ``A``) and then to DNF, one clause per disjunct;
+- an ``exists y`` becomes a clause variable; a name already used by the rule (a prefix
+  variable or an earlier ``exists``) is renamed ``y_1``, ``y_2``, ...;
+- ``unless E``: E goes to DNF; its disjuncts are grouped by the rule variables they mention,
+  each group defines one auxiliary ``_unless_<RULE>_<n>(those variables)`` (``-`` in the rule
+  id becomes ``_``), and each clause of the rule gets ``not _unless_<RULE>_<n>(...)``;
+- sort guards (relativisation of the rule's universal variables to their inferred sorts): a
+  clause gets a sort-predicate literal ``S(x)`` for a variable ``x`` of inferred sort ``S`` when
+  no positive literal of the clause already puts ``x`` in a place of sort ``S`` or below. That
+  binds variables that a disjunct does not mention, and keeps, e.g.,
+  ``Stopped(x) -> must Proceed(x)`` with ``Proceed(vehicle)`` from concluding anything about a
+  stopped pedestrian. Without a vocabulary only the unbound variables get a guard.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from enum import Enum
+
+from golsc_rules.errors import Diagnostic, GolscError, Span, error
+from golsc_rules.ir import formula as F
+from golsc_rules.ir.rules import Rule
+from golsc_rules.ir.vocabulary import Vocabulary, camel
+
+UNLESS_PREFIX = "_unless_"
+
+
+class Kind(str, Enum):
+    """What a literal's predicate is."""
+
+    OBSERVABLE = "observable"
+    REPORTED_FALSE = "reported_false"
+    DERIVED = "derived"
+
+
+@dataclass(frozen=True)
+class Lit:
+    """A literal over variables (or, in a ground atom, entities)."""
+
+    pred: str
+    args: tuple[str, ...]
+    kind: Kind = Kind.OBSERVABLE
+    naf: bool = False
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def name(self) -> str:
+        """The program predicate: ``~P`` for a reported-false observable, else ``pred``."""
+        return "~" + self.pred if self.kind is Kind.REPORTED_FALSE else self.pred
+
+    @property
+    def hidden(self) -> bool:
+        """Exception auxiliaries are not reported as conclusions."""
+        return is_auxiliary(self.pred)
+
+    def __str__(self) -> str:
+        return ("not " if self.naf else "") + f"{self.name}({', '.join(self.args)})"
+
+
+@dataclass(frozen=True)
+class Clause:
+    """``head :- body``: the head holds for every binding that satisfies the body."""
+
+    head: Lit
+    body: tuple[Lit, ...]
+    rule_id: str
+    span: Span | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(v for lit in (self.head, *self.body) for v in lit.args))
+
+    def __str__(self) -> str:
+        return f"{self.head} :- {', '.join(map(str, self.body))}.  % {self.rule_id}"
+
+
+@dataclass(frozen=True)
+class Auxiliary:
+    """An exception auxiliary: which rule, its parameters, the exception disjuncts it holds."""
+
+    name: str
+    rule_id: str
+    args: tuple[str, ...]
+    disjuncts: tuple[tuple[Lit, ...], ...]
+
+
+@dataclass(frozen=True)
+class Program:
+    """A stratified normal program: clauses, strata and components of derived predicates."""
+
+    clauses: tuple[Clause, ...]
+    strata: tuple[tuple[str, ...], ...]
+    components: tuple[tuple[str, ...], ...]
+    auxiliaries: tuple[Auxiliary, ...] = ()
+
+    @property
+    def derived(self) -> tuple[str, ...]:
+        """Every derived predicate, by stratum."""
+        return tuple(p for s in self.strata for p in s)
+
+    def stratum_of(self, pred: str) -> int:
+        return next(i for i, s in enumerate(self.strata) if pred in s)
+
+    def stratum_clauses(self, index: int) -> tuple[Clause, ...]:
+        preds = set(self.strata[index])
+        return tuple(c for c in self.clauses if c.head.pred in preds)
+
+    def auxiliary(self, name: str) -> Auxiliary | None:
+        return next((a for a in self.auxiliaries if a.name == name), None)
+
+    def inputs(self) -> tuple[str, ...]:
+        """The scene predicates the program reads (``P`` and ``~P`` names), sorted."""
+        return tuple(sorted({lit.name for c in self.clauses for lit in c.body
+                             if lit.kind is not Kind.DERIVED}))
+
+
+def is_auxiliary(pred: str) -> bool:
+    return pred.startswith(UNLESS_PREFIX)
+
+
+def auxiliary_name(rule_id: str, n: int) -> str:
+    return f"{UNLESS_PREFIX}{re.sub(r'[^A-Za-z0-9]', '_', rule_id)}_{n}"
+
+
+# ---- lowering ---------------------------------------------------------------------------------
+Conj = tuple[Lit, ...]
+
+
+class _Lowering:
+    """One rule's lowering: fresh names for `exists` variables and NNF/DNF of its formulas."""
+
+    def __init__(self, rule: Rule, vocab: Vocabulary | None) -> None:
+        self.rule = rule
+        self.vocab = vocab
+        self.used: set[str] = set(rule.logic.variables)
+
+    def fresh(self, name: str) -> str:
+        if name not in self.used:
+            self.used.add(name)
+            return name
+        for k in itertools.count(1):
+            candidate = f"{name}_{k}"
+            if candidate not in self.used:
+                self.used.add(candidate)
+                return candidate
+        raise AssertionError("unreachable")
+
+    def dnf(self, f: F.Formula, positive: bool = True,
+            env: dict[str, str] | None = None) -> list[Conj]:
+        """The disjuncts of f (or of ~f), each a conjunction of literals."""
+        env = env or {}
+        if isinstance(f, F.Atom):
+            return [(self._atom(f, positive, env),)]
+        if isinstance(f, F.Modal):
+            if not positive:
+                raise self._bad_negation(f, "a conclusion cannot be negated")
+            args = tuple(env.get(a, a) for a in f.atom.args)
+            return [(Lit(f.name, args, Kind.DERIVED, span=f.span),)]
+        if isinstance(f, F.Not):
+            return self.dnf(f.arg, not positive, env)
+        if isinstance(f, F.Exists):
+            if not positive:
+                raise self._bad_negation(f, "a negated `exists` has no reading as a rule")
+            return self.dnf(f.body, True, {**env, f.var: self.fresh(f.var)})
+        if isinstance(f, (F.And, F.Or)):
+            parts = [self.dnf(a, positive, env) for a in f.args]
+            return _product(parts) if isinstance(f, F.And) == positive else _union(parts)
+        if isinstance(f, F.Implies):  # A -> B is ~A | B
+            left, right = self.dnf(f.left, not positive, env), self.dnf(f.right, positive, env)
+            return _union([left, right]) if positive else _product([left, right])
+        return self._iff(f, positive, env)
+
+    def _iff(self, f: F.Iff, positive: bool, env: dict[str, str]) -> list[Conj]:
+        # A <-> B is (A & B) | (~A & ~B); its negation (A & ~B) | (~A & B)
+        a, na = self.dnf(f.left, True, env), self.dnf(f.left, False, env)
+        b, nb = self.dnf(f.right, True, env), self.dnf(f.right, False, env)
+        if positive:
+            return _union([_product([a, b]), _product([na, nb])])
+        return _union([_product([a, nb]), _product([na, b])])
+
+    def _atom(self, f: F.Atom, positive: bool, env: dict[str, str]) -> Lit:
+        args = tuple(env.get(a, a) for a in f.args)
+        if positive:
+            return Lit(f.pred, args, Kind.OBSERVABLE, span=f.span)
+        pred = self.vocab.predicates.get(f.pred) if self.vocab is not None else None
+        if pred is not None and not pred.observable:
+            raise self._bad_negation(f, f"'{f.pred}' is an action: only observables can be "
+                                     "reported false")
+        return Lit(f.pred, args, Kind.REPORTED_FALSE, span=f.span)
+
+    def _bad_negation(self, f: F.Formula, why: str) -> GolscError:
+        return GolscError(error(
+            "V208", f"rule {self.rule.id}: {why} (negation, also through `->` or `<->`, "
+            "may only apply to observable atoms)", f.span or self.rule.span,
+            "state the condition as an exception with `unless`, or negate observable atoms"))
+
+
+def _product(parts: list[list[Conj]]) -> list[Conj]:
+    out: list[Conj] = [()]
+    for disjuncts in parts:
+        out = [tuple(dict.fromkeys(c + d)) for c in out for d in disjuncts]
+    return out
+
+
+def _union(parts: list[list[Conj]]) -> list[Conj]:
+    return list(dict.fromkeys(c for disjuncts in parts for c in disjuncts))
+
+
+def lower(rules: Iterable[Rule], vocab: Vocabulary | None = None) -> Program:
+    """Lower checked IR rules to a stratified normal program (see the module docstring)."""
+    clauses: list[Clause] = []
+    auxiliaries: list[Auxiliary] = []
+    diags: list[Diagnostic] = []
+    taken: set[str] = set()
+    for rule in rules:
+        try:
+            rc, ra = _lower_rule(rule, vocab, taken)
+        except GolscError as exc:
+            diags.extend(exc.diagnostics)
+            continue
+        clauses.extend(rc)
+        auxiliaries.extend(ra)
+    if diags:
+        raise GolscError(diags)
+    strata, components = stratify(clauses)
+    return Program(tuple(clauses), strata, components, tuple(auxiliaries))
+
+
+def _lower_rule(rule: Rule, vocab: Vocabulary | None, taken: set[str]
+                ) -> tuple[list[Clause], list[Auxiliary]]:
+    low = _Lowering(rule, vocab)
+    body = low.dnf(rule.logic.body)
+    aux_clauses, auxes = _exceptions(rule, low, taken)
+    naf = tuple(Lit(a.name, a.args, Kind.DERIVED, True, rule.logic.unless.span
+                    if rule.logic.unless is not None else None) for a in auxes)
+    out: list[Clause] = []
+    for conj in body:
+        for head in rule.logic.heads:
+            h = Lit(head.name, head.atom.args, Kind.DERIVED, span=head.span)
+            guards = _guards(rule, vocab, conj, (h, *naf))
+            out.append(Clause(h, conj + guards + naf, rule.id, rule.span))
+    return out + aux_clauses, auxes
+
+
+def _exceptions(rule: Rule, low: _Lowering, taken: set[str]
+                ) -> tuple[list[Clause], list[Auxiliary]]:
+    if rule.logic.unless is None:
+        return [], []
+    universal = rule.logic.variables
+    groups: dict[tuple[str, ...], list[Conj]] = {}
+    for conj in low.dnf(rule.logic.unless):
+        mentioned = {v for lit in conj for v in lit.args}
+        groups.setdefault(tuple(v for v in universal if v in mentioned), []).append(conj)
+    clauses, auxes = [], []
+    n = 0
+    for args, disjuncts in groups.items():
+        n += 1
+        while auxiliary_name(rule.id, n) in taken:
+            n += 1
+        name = auxiliary_name(rule.id, n)
+        taken.add(name)
+        auxes.append(Auxiliary(name, rule.id, args, tuple(disjuncts)))
+        head = Lit(name, args, Kind.DERIVED, span=rule.logic.unless.span)
+        clauses.extend(Clause(head, conj, rule.id, rule.span) for conj in disjuncts)
+    return clauses, auxes
+
+
+def _guards(rule: Rule, vocab: Vocabulary | None, conj: Conj, needs: tuple[Lit, ...]
+            ) -> tuple[Lit, ...]:
+    """Sort-predicate literals for the rule variables the positive literals do not sort."""
+    sorts = dict(rule.sorts)
+    bound = {v for lit in conj for v in lit.args}
+    wanted = [v for v in rule.logic.variables
+              if v in bound or any(v in lit.args for lit in needs)]
+    out: list[Lit] = []
+    for v in wanted:
+        if v in bound and (vocab is None or v not in sorts or _sorted_by(vocab, conj, v, sorts[v])):
+            continue
+        if v not in sorts:
+            raise GolscError(_unbound(rule, v))
+        pred = vocab.sort_predicate(sorts[v]) if vocab is not None else camel(sorts[v])
+        out.append(Lit(pred, (v,), Kind.OBSERVABLE))
+    return tuple(out)
+
+
+def _sorted_by(vocab: Vocabulary, conj: Conj, var: str, sort: str) -> bool:
+    for lit in conj:
+        pred = vocab.predicates.get(_base(lit))
+        if pred is None:
+            continue
+        if any(a == var and vocab.is_subsort(s, sort) for a, s in zip(lit.args, pred.sorts)):
+            return True
+    return False
+
+
+def _base(lit: Lit) -> str:
+    """The vocabulary predicate of a literal (the action of a modal atom)."""
+    if lit.kind is not Kind.DERIVED:
+        return lit.pred
+    for prefix, _ in F.MODAL_PREFIXES:
+        if lit.pred.startswith(prefix):
+            return lit.pred[len(prefix):]
+    return lit.pred
+
+
+def _unbound(rule: Rule, var: str) -> Diagnostic:
+    return error("Q302", f"rule {rule.id}: nothing binds '{var}' in some case of its condition",
+                 rule.span, f"mention '{var}' in every alternative of the condition")
+
+
+# ---- stratification ---------------------------------------------------------------------------
+def stratify(clauses: Iterable[Clause]
+             ) -> tuple[tuple[tuple[str, ...], ...], tuple[tuple[str, ...], ...]]:
+    """(strata, components) of the derived predicates; GolscError on a cycle through `not`."""
+    clauses = list(clauses)
+    nodes: dict[str, None] = {}
+    edges: dict[tuple[str, str], Clause | None] = {}
+    for c in clauses:
+        nodes.setdefault(c.head.pred)
+        for lit in c.body:
+            if lit.kind is Kind.DERIVED:
+                nodes.setdefault(lit.pred)
+                key = (lit.pred, c.head.pred)
+                if lit.naf or key not in edges:
+                    edges[key] = c if lit.naf else edges.get(key)
+    comps = _components(list(nodes), [e for e in edges])
+    comp_of = {p: i for i, comp in enumerate(comps) for p in comp}
+    level = [0] * len(comps)
+    incoming: dict[int, list[tuple[int, bool]]] = {}
+    for (a, b), neg in edges.items():
+        if comp_of[a] == comp_of[b] and neg is not None:
+            raise GolscError(_cycle(neg, a, b))
+        incoming.setdefault(comp_of[b], []).append((comp_of[a], neg is not None))
+    for i in range(len(comps)):  # components are in topological order
+        level[i] = max((level[j] + int(neg) for j, neg in incoming.get(i, []) if j != i),
+                       default=0)
+    strata = [sorted(p for i, comp in enumerate(comps) if level[i] == k for p in comp)
+              for k in range(max(level, default=-1) + 1)]
+    return tuple(tuple(s) for s in strata), tuple(tuple(c) for c in comps)
+
+
+def _cycle(clause: Clause, premise: str, conclusion: str) -> Diagnostic:
+    return error("R414", f"rule {clause.rule_id} concludes {conclusion} unless {premise}, but "
+                 f"{premise} depends on {conclusion}: the exception is not stratified",
+                 clause.span, "write the exception with observable conditions instead")
+
+
+def _components(nodes: list[str], edges: list[tuple[str, str]]) -> list[list[str]]:
+    """Strongly connected components in topological order (iterative Tarjan), members sorted."""
+    succ: dict[str, list[str]] = {n: [] for n in nodes}
+    for a, b in edges:
+        succ[a].append(b)
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    on_stack: set[str] = set()
+    stack: list[str] = []
+    out: list[list[str]] = []
+    for root in sorted(nodes):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(succ[root])))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        on_stack.add(root)
+        while work:
+            node, it = work[-1]
+            nxt = next(it, None)
+            if nxt is None:
+                work.pop()
+                if work:
+                    low[work[-1][0]] = min(low[work[-1][0]], low[node])
+                if low[node] == index[node]:
+                    comp = []
+                    while True:
+                        w = stack.pop()
+                        on_stack.discard(w)
+                        comp.append(w)
+                        if w == node:
+                            break
+                    out.append(sorted(comp))
+            elif nxt not in index:
+                index[nxt] = low[nxt] = len(index)
+                stack.append(nxt)
+                on_stack.add(nxt)
+                work.append((nxt, iter(sorted(succ[nxt]))))
+            elif nxt in on_stack:
+                low[node] = min(low[node], index[nxt])
+    out.reverse()  # Tarjan emits sinks first
+    return out
