@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from conftest import codes_at, english_logic, fol_logic
-from golsc_rules.errors import GolscError, Severity
+from golsc_rules.errors import Severity
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.formula import Modality
 from golsc_rules.lint.runner import lint
@@ -284,12 +284,25 @@ def test_citation_fields(load):
 
 
 # ---- R413 (no English form) and R414 (unstratified exceptions) --------------------------------
-def test_r413_english_has_no_implication(vocab):
-    logic, _, _ = fol_logic("forall x. (Stopped(x) -> TurningLeft(x)) -> must Stop(x)", vocab)
-    with pytest.raises(GolscError) as info:
-        rule_sentence(vocab, logic)
-    (d,) = info.value.diagnostics
-    assert d.code == "R413" and (d.span.line, d.span.col) == (1, 12)
+def test_english_renders_implications_and_equivalences(vocab, english):
+    logic, _, diags = fol_logic("forall x. (Stopped(x) -> TurningLeft(x)) & (Vehicle(x) <-> "
+                                "EmergencyMode(x)) -> must Stop(x)", vocab)
+    assert diags == []
+    sentence = rule_sentence(vocab, logic)
+    assert sentence == ("If (if x is stopped then x is turning left) and (x is a vehicle if and "
+                        "only if x is using its siren), then x must stop.")
+    assert english_logic(sentence, vocab, english)[0] == logic
+
+
+@pytest.mark.parametrize("text,col", [
+    ("forall x. (must Stop(x) -> Stopped(x)) -> must Proceed(x)", 12),
+    ("forall x. (Stopped(x) <-> may Stop(x)) -> must Proceed(x)", 27),
+])
+def test_v208_conclusions_read_negated(vocab, text, col):
+    """The premise of '->' and the sides of '<->' are read negated: no conclusions there."""
+    _, _, diags = fol_logic(text, vocab)
+    assert codes_at(diags) == {("V208", 1, col)}
+    assert "is read negated" in diags[0].message
 
 
 def test_r414_unstratified_exception(make_corpus):

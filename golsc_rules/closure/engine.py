@@ -226,6 +226,23 @@ class Engine:
             return Lit(name[1:], args, Kind.REPORTED_FALSE)
         return Lit(name, args, Kind.DERIVED if name in self._derived else Kind.OBSERVABLE)
 
+    def exception_text(self, absent: Lit) -> str:
+        """What an absent exception auxiliary stands for, on its entities:
+        `InsideIntersection(v1) | exists y_1. Directs(y_1, v1)`."""
+        aux = self.program.auxiliary(absent.pred)
+        if aux is None:
+            return str(absent)
+        env = dict(zip(aux.args, absent.args))
+        parts = []
+        for conj in aux.disjuncts:
+            inner = " & ".join(str(Lit(b.pred, tuple(env.get(a, a) for a in b.args), b.kind))
+                               for b in conj)
+            local = list(dict.fromkeys(a for b in conj for a in b.args if a not in env))
+            if local and len(conj) > 1:
+                inner = f"({inner})"
+            parts.append(f"exists {', '.join(local)}. {inner}" if local else inner)
+        return " | ".join(parts)
+
     def plan(self, clause: int, driver: int) -> Plan:
         """The compiled join of a clause driven by one of its body literals (cached)."""
         found = self._plans.get((clause, driver))

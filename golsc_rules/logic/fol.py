@@ -110,7 +110,7 @@ class FolEncoding:
         """Some clause of the rule fires at the skolem constants while its head is false."""
         cases = []
         for c in self.rule_clauses(rule_id):
-            env = {v: consts.get(v) or self.var(v) for v in c.variables}
+            env = {v: consts[v] if v in consts else self.var(v) for v in c.variables}
             cases.append(z3.And(self.conj(c.body, env), z3.Not(self.lit(c.head, env))))
         return z3.Or(cases)
 

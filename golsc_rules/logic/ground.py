@@ -82,10 +82,13 @@ class Grounding:
             self.k = k
             self.names = [f"e{i}" for i in range(k)]
             self.act = [z3.Bool(f"act_{i}") for i in range(k)]
-            self.kind = [z3.Int(f"kind_{i}") for i in range(k)]
-            self._sort_lits: dict[tuple[int, int], z3.BoolRef] = {}
+            # one-hot sorts: an active entity has exactly one, an inactive one none
+            self.kind = [[z3.Bool(f"sort_{i}_{s}") for s in self.sorts] for i in range(k)]
+            self._has: dict[tuple[int, str], z3.BoolRef] = {}
             for i in range(k):
-                self.solver.add(self.kind[i] >= 0, self.kind[i] < len(self.sorts))
+                self.solver.add(z3.Implies(self.act[i], z3.PbEq([(b, 1) for b in self.kind[i]],
+                                                                1)))
+                self.solver.add(z3.Implies(z3.Not(self.act[i]), z3.Not(z3.Or(self.kind[i]))))
                 if i + 1 < k:  # the active entities are a prefix (symmetry breaking)
                     self.solver.add(z3.Implies(self.act[i + 1], self.act[i]))
 
@@ -95,16 +98,17 @@ class Grounding:
 
     # ---- scene atoms --------------------------------------------------------------------------
     def sort_is(self, e: int, index: int) -> z3.BoolRef:
-        """kind_e = sorts[index] (one cached literal, usable as an assumption)."""
-        lit = self._sort_lits.get((e, index))
-        if lit is None:
-            lit = self._sort_lits[(e, index)] = self.kind[e] == index
-        return lit
+        """Entity e has sorts[index] as its own sort (a literal, usable as an assumption)."""
+        return self.kind[e][index]
 
     def has_sort(self, e: int, sort: str) -> z3.BoolRef | bool:
         if not self.symbolic:
             return self.vocab.is_subsort(self._scene_sorts[e], sort)
-        return z3.And(self.act[e], z3.Or([self.sort_is(e, i) for i in self.desc[sort]]))
+        expr = self._has.get((e, sort))
+        if expr is None:
+            lits = [self.kind[e][i] for i in self.desc[sort]]
+            expr = self._has[(e, sort)] = any_of(lits)
+        return expr
 
     def scene_atom(self, name: str, args: tuple[int, ...]) -> z3.BoolRef | bool:
         base = name.lstrip("~")
@@ -125,8 +129,8 @@ class Grounding:
         pred = self.vocab.predicates.get(base)
         if pred is None:
             return
-        ok = z3.And([self.has_sort(a, s) for a, s in zip(args, pred.sorts)])  # type: ignore[misc]
-        self.solver.add(z3.Implies(pos, ok), z3.Implies(neg, ok), z3.Not(z3.And(pos, neg)))
+        ok = all_of([self.has_sort(a, s) for a, s in zip(args, pred.sorts)])  # type: ignore[misc]
+        self.solver.add(z3.Implies(pos, ok), z3.Implies(neg, ok), z3.Or(z3.Not(pos), z3.Not(neg)))
 
     def derived(self, pred: str, args: tuple[int, ...]) -> z3.BoolRef:
         var = self.idb.get((pred, args))
@@ -207,13 +211,12 @@ class Grounding:
         head = inst.clause.head
         key = (head.pred, tuple(env[a] for a in head.args))
         self.derived(*key)
-        body = z3.And(parts) if parts else z3.BoolVal(True)
+        body = all_of(parts)
         self.support[key].append(body)
         self.instances[key].append(inst)
         if head.pred not in self.aux_names:
             self.fires[(inst.clause.rule_id, key)].append(body)
-            self.premises[inst.clause.rule_id].append(
-                z3.And(premise) if premise else z3.BoolVal(True))
+            self.premises[inst.clause.rule_id].append(all_of(premise))
 
     def _complete(self) -> None:
         recursive = _recursive(self.program)
@@ -226,7 +229,7 @@ class Grounding:
             if key in level:
                 cases = [z3.And(case, *self._decreasing(inst, key, level, recursive))
                          for case, inst in zip(cases, self.instances[key])]
-            self.solver.add(var == (z3.Or(cases) if cases else z3.BoolVal(False)))
+            self.solver.add(var == any_of(cases))
 
     def _decreasing(self, inst: Instance, key: Key, level: dict[Key, z3.ArithRef],
                     recursive: dict[str, int]) -> list[z3.BoolRef]:
@@ -260,8 +263,7 @@ class Grounding:
     # ---- queries --------------------------------------------------------------------------
     def fire(self, rule_id: str, pred: str, args: tuple[int, ...]) -> z3.BoolRef:
         """The rule derives the atom (some clause of it fires for these arguments)."""
-        cases = self.fires.get((rule_id, (pred, args)), [])
-        return z3.Or(cases) if cases else z3.BoolVal(False)
+        return any_of(self.fires.get((rule_id, (pred, args)), []))
 
     def at_most(self, m: int) -> z3.BoolRef | None:
         """An assumption that keeps the scene to at most m entities (None when m >= k)."""
@@ -269,12 +271,34 @@ class Grounding:
 
     def scene_of(self, model: z3.ModelRef) -> tuple[list[tuple[int, str]], list[Key]]:
         """The active entities with their sorts, and the scene facts true in a model."""
-        ents = [(i, self.sorts[model.eval(self.kind[i], model_completion=True).as_long()])
-                for i in range(self.k) if z3.is_true(model.eval(self.act[i],
-                                                                model_completion=True))]
+        ents = []
+        for i in range(self.k):
+            if z3.is_true(model.eval(self.act[i], model_completion=True)):
+                own = next(j for j, b in enumerate(self.kind[i])
+                           if z3.is_true(model.eval(b, model_completion=True)))
+                ents.append((i, self.sorts[own]))
         facts = [key for key, var in self.edb.items()
                  if z3.is_true(model.eval(var, model_completion=True))]
         return ents, sorted(facts)
+
+
+def all_of(args: Sequence[z3.BoolRef]) -> z3.BoolRef:
+    """And, built through the C API (z3.And's argument coercion dominates grounding time)."""
+    return _nary(z3.Z3_mk_and, args, True)
+
+
+def any_of(args: Sequence[z3.BoolRef]) -> z3.BoolRef:
+    return _nary(z3.Z3_mk_or, args, False)
+
+
+def _nary(make: object, args: Sequence[z3.BoolRef], empty: bool) -> z3.BoolRef:
+    if not args:
+        return z3.BoolVal(empty)
+    if len(args) == 1:
+        return args[0]
+    ctx = args[0].ctx
+    arr = (z3.Ast * len(args))(*(a.as_ast() for a in args))
+    return z3.BoolRef(make(ctx.ref(), len(args), arr), ctx)  # type: ignore[operator]
 
 
 def _join_order(c: Clause) -> list[Lit]:

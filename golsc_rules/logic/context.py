@@ -1,0 +1,50 @@
+"""One corpus prepared for the checks: its lowered program and encodings, built once."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+from golsc_rules.errors import Span
+from golsc_rules.ir.corpus import Corpus
+from golsc_rules.ir.program import Program, lower
+from golsc_rules.ir.rules import Rule
+from golsc_rules.logic.fol import FolEncoding
+from golsc_rules.logic.ground import Grounding
+from golsc_rules.logic.solver import DEFAULT_BOUND, DEFAULT_TIMEOUT
+
+
+@dataclass(frozen=True)
+class Options:
+    timeout: float = DEFAULT_TIMEOUT  # [s] per solver call
+    bound: int = DEFAULT_BOUND        # entities in the finite-domain encoding
+
+
+class Context:
+    """The corpus, its program (golsc_rules/ir/program.py) and lazily built encodings."""
+
+    def __init__(self, corpus: Corpus, options: Options | None = None) -> None:
+        self.corpus = corpus
+        self.vocab = corpus.vocabulary
+        self.options = options or Options()
+        self.rules: tuple[Rule, ...] = corpus.rules
+
+    @cached_property
+    def program(self) -> Program:
+        return lower(self.rules, self.vocab)
+
+    @cached_property
+    def fol(self) -> FolEncoding:
+        return FolEncoding(self.vocab, self.program)
+
+    @cached_property
+    def ground(self) -> Grounding:
+        return Grounding(self.vocab, self.program, k=self.options.bound,
+                         timeout=self.options.timeout).build()
+
+    def span(self, rule_id: str) -> Span | None:
+        rule = self.corpus.rule(rule_id)
+        return rule.span if rule is not None else None
+
+    def spans(self, rule_ids: tuple[str, ...]) -> tuple[Span | None, ...]:
+        return tuple(self.span(r) for r in rule_ids)

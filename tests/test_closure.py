@@ -1,0 +1,273 @@
+"""The closure engine on planted corpora with exact expected closures, incremental extension,
+and the `closure` / `export` commands."""
+
+from __future__ import annotations
+
+import json
+import random
+from pathlib import Path
+
+import pytest
+
+from conftest import VOCAB_TEXT, run_cli, write_corpus
+from golsc_rules.closure import compile_program
+from golsc_rules.closure.generate import random_scene
+from golsc_rules.errors import Severity
+from golsc_rules.ir import formula as F
+from golsc_rules.ir.corpus import Corpus, load_corpus
+from golsc_rules.ir.facts import GroundLiteral
+from golsc_rules.ir.program import Kind, Lit, auxiliary_name
+from golsc_rules.ir.rules import Citation, Rule, RuleLogic
+from golsc_rules.ir.scene import Scene, parse_scene
+from golsc_rules.syntax.source import Source
+
+
+def block(rule_id: str, fol: str) -> str:
+    return (f'rule {rule_id} "test rule"\n  handbook "Right-of-way and intersections > test"\n'
+            f"  fol {fol}\n")
+
+
+@pytest.fixture
+def corpus_of(tmp_path: Path):
+    counter = [0]
+
+    def make(*rules: tuple[str, str]) -> Corpus:
+        counter[0] += 1
+        text = "\n".join(block(i, f) for i, f in rules)
+        root = write_corpus(tmp_path / f"c{counter[0]}", {"t.rules": text})
+        corpus, diags = load_corpus([root])
+        assert [d for d in diags if d.severity == Severity.ERROR] == []
+        return corpus
+
+    return make
+
+
+def scene(corpus: Corpus, entities: dict[str, str], facts: list[str]) -> Scene:
+    text = json.dumps({"entities": entities, "facts": facts})
+    s, diags = parse_scene(Source.of("scene.json", text), corpus.vocabulary)
+    assert diags == [] and s is not None
+    return s
+
+
+def derived(corpus: Corpus, entities: dict[str, str], facts: list[str]) -> list[str]:
+    return [str(a) for a in compile_program(corpus).closure(scene(corpus, entities, facts)).atoms()]
+
+
+V1P1 = {"v1": "vehicle", "p1": "pedestrian"}
+
+
+# ---- planted corpora --------------------------------------------------------------------------
+def test_explicit_negation_needs_a_reported_false_fact(corpus_of):
+    c = corpus_of(("TT-001", "forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x)"))
+    assert derived(c, V1P1, ["PathsCross(v1, p1)"]) == []  # unknown is not false
+    assert derived(c, V1P1, ["PathsCross(v1, p1)", "CanSee(v1, p1)"]) == []
+    assert derived(c, V1P1, ["PathsCross(v1, p1)", "~CanSee(v1, p1)"]) == ["MustStop(v1)"]
+    cl = compile_program(c).closure(scene(c, V1P1, ["PathsCross(v1, p1)", "~CanSee(v1, p1)"]))
+    d = cl.derivation("MustStop(v1)")
+    assert d is not None and d.rule_id == "TT-001" and d.absent == ()
+    assert [str(p) for p in d.premises] == ["PathsCross(v1, p1)", "~CanSee(v1, p1)"]
+    assert d.premises[1].kind is Kind.REPORTED_FALSE
+
+
+def test_an_exception_blocks_its_conclusion(corpus_of):
+    c = corpus_of(("TT-001", "forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x) "
+                   "unless EmergencyVehicle(x) & EmergencyMode(x)"))
+    ents = {"e1": "emergency_vehicle", "v1": "vehicle", "p1": "pedestrian"}
+    base = ["PathsCross(e1, p1)", "~CanSee(e1, p1)", "PathsCross(v1, p1)", "~CanSee(v1, p1)"]
+    assert derived(c, ents, base) == ["MustStop(e1)", "MustStop(v1)"]
+    assert derived(c, ents, base + ["EmergencyMode(e1)"]) == ["MustStop(v1)"]
+    assert derived(c, ents, base + ["EmergencyMode(v1)"]) == ["MustStop(e1)", "MustStop(v1)"]
+    engine = compile_program(c)
+    d = engine.closure(scene(c, ents, base)).derivation("MustStop(e1)")
+    aux = auxiliary_name("TT-001", 1)
+    assert d is not None and d.absent == (Lit(aux, ("e1",), Kind.DERIVED, True),)
+    assert engine.exception_text(d.absent[0]) == "EmergencyVehicle(e1) & EmergencyMode(e1)"
+    hidden = engine.closure(scene(c, ents, base + ["EmergencyMode(e1)"])).atoms(hidden=True)
+    assert [str(a) for a in hidden] == ["MustStop(v1)", f"{aux}(e1)"]
+
+
+def test_exceptions_over_conclusions_across_strata(corpus_of):
+    c = corpus_of(("TT-001", "forall x, y. InPathOf(y, x) -> must Yield(x, y)"),
+                  ("TT-002", "forall x. Stopped(x) -> may Proceed(x) "
+                   "unless (exists y. must Yield(x, y))"),
+                  ("TT-003", "forall x, y. may Proceed(x) & PathsCross(x, y) -> should Yield(x, y)"))
+    ents = {"v1": "vehicle", "v2": "vehicle", "p1": "pedestrian"}
+    facts = ["Stopped(v1)", "Stopped(v2)", "InPathOf(p1, v1)", "PathsCross(v1, p1)",
+             "PathsCross(v2, p1)"]
+    assert derived(c, ents, facts) == ["MayProceed(v2)", "MustYield(v1, p1)", "ShouldYield(v2, p1)"]
+    cl = compile_program(c).closure(scene(c, ents, facts))
+    d = cl.derivation("ShouldYield(v2, p1)")
+    assert d is not None and [str(p) for p in d.premises] == ["MayProceed(v2)", "PathsCross(v2, p1)"]
+    assert d.premises[0].kind is Kind.DERIVED
+
+
+def test_disjunctive_and_existential_bodies(corpus_of):
+    c = corpus_of(("TT-001", "forall x. Stopped(x) & (TurningLeft(x) | (exists y. InPathOf(y, x)))"
+                   " -> must Stop(x)"))
+    ents = {"v1": "vehicle", "v2": "vehicle", "v3": "vehicle", "p1": "pedestrian"}
+    facts = ["Stopped(v1)", "TurningLeft(v1)", "Stopped(v2)", "InPathOf(p1, v2)",
+             "InPathOf(p1, v3)", "TurningLeft(p1)"]
+    assert derived(c, ents, facts) == ["MustStop(v1)", "MustStop(v2)"]
+
+
+def test_shadowed_exists_is_a_new_variable(corpus_of):
+    c = corpus_of(("TT-001", "forall x, y. PathsCross(x, y) -> must Yield(x, y) "
+                   "unless (exists y. InPathOf(y, x) & Stopped(y))"))
+    ents = {"v1": "vehicle", "v2": "vehicle", "p1": "pedestrian"}
+    # the inner y is p1, not the outer v2: the exception holds
+    assert derived(c, ents, ["PathsCross(v1, v2)", "InPathOf(p1, v1)", "Stopped(p1)"]) == []
+    assert derived(c, ents, ["PathsCross(v1, v2)", "InPathOf(p1, v1)", "Stopped(v2)"]) == [
+        "MustYield(v1, v2)"]
+    engine = compile_program(c)
+    d = engine.closure(scene(c, ents, ["PathsCross(v1, v2)"])).derivation("MustYield(v1, v2)")
+    assert d is not None
+    assert engine.exception_text(d.absent[0]) == "exists y_1. (InPathOf(y_1, v1) & Stopped(y_1))"
+
+
+def test_derivations_are_deterministic_and_sorted(corpus_of):
+    c = corpus_of(("TT-001", "forall x, y. InPathOf(y, x) | PathsCross(x, y) -> must Yield(x, y)"))
+    ents = {f"v{i}": "vehicle" for i in range(6)}
+    facts = [f"InPathOf(v{i}, v{j})" for i in range(6) for j in range(6) if i != j] + \
+        [f"PathsCross(v{i}, v{(i + 1) % 6})" for i in range(6)]
+    runs = [compile_program(c).closure(scene(c, ents, facts)).derivations() for _ in range(2)]
+    assert runs[0] == runs[1]
+    atoms = [d.atom for d in runs[0]]
+    assert atoms == sorted(atoms, key=lambda a: (a.pred, a.args)) and len(atoms) == 30
+
+
+# ---- recursion and incremental extension -------------------------------------------------------
+def _transitive() -> list[Rule]:
+    must = F.Modality.MUST
+    base = RuleLogic(("x", "y"), F.Atom("Edge", ("x", "y")),
+                     (F.Modal(must, F.Atom("Reach", ("x", "y"))),))
+    step = RuleLogic(("x", "y"), F.Exists("z", F.And((
+        F.Modal(must, F.Atom("Reach", ("x", "z"))), F.Modal(must, F.Atom("Reach", ("z", "y")))))),
+        (F.Modal(must, F.Atom("Reach", ("x", "y"))),))
+    cite = Citation("test")
+    return [Rule("TC-001", "edge", cite, base, (("x", "n"), ("y", "n"))),
+            Rule("TC-002", "chain", cite, step, (("x", "n"), ("y", "n")))]
+
+
+def edges(pairs: list[tuple[int, int]]) -> list[GroundLiteral]:
+    return [GroundLiteral(F.Atom("Edge", (f"n{a}", f"n{b}"))) for a, b in pairs]
+
+
+def test_positive_recursion_reaches_its_fixed_point():
+    engine = compile_program(_transitive())
+    cl = engine.closure(edges([(i, i + 1) for i in range(7)]))
+    assert len(cl) == 28 and "MustReach(n0, n7)" in cl and "MustReach(n7, n0)" not in cl
+    d = cl.derivation("MustReach(n0, n7)")
+    assert d is not None and d.rule_id == "TC-002"
+
+
+def test_long_chains_need_no_deep_recursion():
+    must = F.Modality.MUST
+    rules = [Rule("CH-001", "start", Citation("t"), RuleLogic(("x",), F.Atom("Start", ("x",)),
+                  (F.Modal(must, F.Atom("Go", ("x",))),)), (("x", "n"),)),
+             Rule("CH-002", "next", Citation("t"), RuleLogic(("x", "y"), F.And((
+                 F.Modal(must, F.Atom("Go", ("x",))), F.Atom("Next", ("x", "y")))),
+                 (F.Modal(must, F.Atom("Go", ("y",))),)), (("x", "n"), ("y", "n")))]
+    n = 5000
+    facts = [GroundLiteral(F.Atom("Start", ("n0",)))] + \
+        [GroundLiteral(F.Atom("Next", (f"n{i}", f"n{i + 1}"))) for i in range(n)]
+    cl = compile_program(rules).closure(facts)
+    assert len(cl) == n + 1 and f"MustGo(n{n})" in cl
+
+
+def test_extend_from_new_atoms_equals_the_full_closure():
+    engine = compile_program(_transitive())
+    pairs = [(i, i + 1) for i in range(6)] + [(9, 0), (4, 8)]
+    before = engine.closure(edges(pairs[:3]))
+    after = engine.extend(before, edges(pairs[3:]))
+    assert not after.recomputed
+    assert after.atoms() == engine.closure(edges(pairs)).atoms()
+    assert len(before) == 6  # the closure extended is unchanged
+
+
+def test_extend_recomputes_when_an_exception_gains_an_atom(corpus_of):
+    c = corpus_of(("TT-001", "forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x) "
+                   "unless EmergencyVehicle(x) & EmergencyMode(x)"),
+                  ("TT-002", "forall x. Stopped(x) -> may Proceed(x)"))
+    engine = compile_program(c)
+    ents = {"e1": "emergency_vehicle", "p1": "pedestrian"}
+    before = engine.closure(scene(c, ents, ["PathsCross(e1, p1)", "~CanSee(e1, p1)"]))
+    assert [str(a) for a in before.atoms()] == ["MustStop(e1)"]
+    monotone = engine.extend(before, [GroundLiteral(F.Atom("Stopped", ("e1",)))])
+    assert not monotone.recomputed
+    assert [str(a) for a in monotone.atoms()] == ["MayProceed(e1)", "MustStop(e1)"]
+    blocked = engine.extend(monotone, [GroundLiteral(F.Atom("EmergencyMode", ("e1",)))])
+    assert blocked.recomputed
+    assert [str(a) for a in blocked.atoms()] == ["MayProceed(e1)"]
+
+
+def test_extend_agrees_with_the_full_closure_on_random_corpus_scenes():
+    corpus, _ = load_corpus()
+    engine = compile_program(corpus)
+    rng = random.Random(7)
+    for _ in range(60):
+        s = random_scene(corpus.vocabulary, engine.program, rng, rng.randint(2, 8))
+        sorts = [f for f in s.facts if corpus.vocabulary.predicates[f.atom.pred].sort_of]
+        rest = [f for f in s.facts if f not in sorts]
+        cut = rng.randint(0, len(rest))
+        part = engine.extend(engine.closure(sorts + rest[:cut]), rest[cut:])
+        assert part.atoms(hidden=True) == engine.closure(s).atoms(hidden=True)
+
+
+# ---- the commands ------------------------------------------------------------------------------
+@pytest.fixture
+def planted(tmp_path: Path) -> tuple[Path, Path]:
+    rules = block("TT-001", "forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x) "
+                  "unless EmergencyVehicle(x) & EmergencyMode(x)") + \
+        block("TT-002", "forall x, y. must Stop(x) & InPathOf(y, x) -> must Yield(x, y)")
+    root = write_corpus(tmp_path / "corpus", {"t.rules": rules}, VOCAB_TEXT)
+    facts = tmp_path / "scene.json"
+    facts.write_text(json.dumps({"entities": V1P1, "facts": [
+        "PathsCross(v1, p1)", "~CanSee(v1, p1)", "InPathOf(p1, v1)"]}), encoding="utf-8")
+    return root, facts
+
+
+def test_closure_command_text_and_json(planted):
+    root, facts = planted
+    text = run_cli("closure", "--facts", facts, "--rules", root)
+    assert text.code == 0, text.output
+    assert text.stdout.splitlines() == [
+        "MustStop(v1)",
+        "  by TT-001: PathsCross(v1, p1), ~CanSee(v1, p1)",
+        "  unless (none known): EmergencyVehicle(v1) & EmergencyMode(v1)",
+        "MustYield(v1, p1)",
+        "  by TT-002: MustStop(v1), InPathOf(p1, v1)",
+        "2 derived atoms"]
+    out = run_cli("closure", "--facts", facts, "--rules", root, "--format", "json")
+    assert out.code == 0
+    data = json.loads(out.stdout)
+    assert [(d["atom"], d["rule"], d["premises"]) for d in data] == [
+        ("MustStop(v1)", "TT-001", ["PathsCross(v1, p1)", "~CanSee(v1, p1)"]),
+        ("MustYield(v1, p1)", "TT-002", ["MustStop(v1)", "InPathOf(p1, v1)"])]
+
+
+@pytest.mark.parametrize("content, code, where", [
+    ('{"entities": {"v1": "vehicle"}, "facts": ["Stopped(p9)"]}', "E136", ":1:"),
+    ('{"entities": {"v1": "vehicle",\n "p1": "pedestrian"', "E130", ":2:"),
+    ('{"entities": {"v1": "vehicle"},\n "facts": ["Stopped(v1)", "~Stopped(v1)"]}', "E137", ":2:"),
+    ('{"entities": {"v1": "vehicle"}, "facts": ["Stoped(v1)"]}', "V201", ":1:"),
+    ('{"entities": {"p1": "pedestrian"}, "facts": ["EmergencyMode(p1)"]}', "V203", ":1:"),
+])
+def test_closure_command_reports_bad_scenes(planted, tmp_path, content, code, where):
+    root, _ = planted
+    bad = tmp_path / "bad.json"
+    bad.write_text(content, encoding="utf-8")
+    out = run_cli("closure", "--facts", bad, "--rules", root)
+    assert out.code == 2
+    assert f"bad.json{where}" in out.stderr and code in out.stderr and "help:" in out.stderr
+    assert "Traceback" not in out.output
+
+
+def test_export_command_asp_and_unknown_format(planted):
+    root, facts = planted
+    out = run_cli("export", "--to", "asp", "--rules", root, "--facts", facts)
+    assert out.code == 0, out.output
+    assert "must_stop(X) :- paths_cross(X,Y), -can_see(X,Y), not _unless_tt_001_1(X)." \
+        in out.stdout
+    assert "-can_see(v1,p1)." in out.stdout and "#show must_yield/2." in out.stdout
+    bad = run_cli("export", "--to", "nope", "--rules", root)
+    assert bad.code == 2 and "asp" in bad.stderr
