@@ -22,14 +22,28 @@ from golsc_rules.ir.vocabulary import Predicate, Sort, Template, Vocabulary, cam
 # ---- scenes -----------------------------------------------------------------------------------
 @dataclass
 class _SceneBuilder:
-    """Facts added one by one, each kept only if the scene stays valid."""
+    """Facts added one by one, each kept only if the scene stays valid.
+
+    The entities fitting each sort, and the positive facts of each predicate, are kept up to
+    date so that a step does not scan every entity or fact (a 2,000-entity scene in seconds).
+    """
 
     vocab: Vocabulary
     entities: dict[str, str]
     facts: dict[tuple[str, tuple[str, ...]], bool] = field(default_factory=dict)
+    _fit: dict[tuple[str, ...], list[str]] = field(default_factory=dict)
+    _positive: dict[str, list[tuple[str, ...]]] = field(default_factory=dict)
 
     def fits(self, entity: str, sort: str) -> bool:
         return self.vocab.is_subsort(self.entities[entity], sort)
+
+    def fitting(self, sorts: tuple[str, ...]) -> list[str]:
+        """The entities of every sort in `sorts`, in entity order (cached)."""
+        found = self._fit.get(sorts)
+        if found is None:
+            found = self._fit[sorts] = [e for e in self.entities
+                                        if all(self.fits(e, s) for s in sorts)]
+        return found
 
     def add(self, pred: str, args: tuple[str, ...], negated: bool) -> bool:
         p = self.vocab.predicates.get(pred)
@@ -42,6 +56,8 @@ class _SceneBuilder:
         if not negated and self._excluded(pred, args):
             return False
         self.facts[(pred, args)] = negated
+        if not negated:
+            self._positive.setdefault(pred, []).append(args)
         return True
 
     def _excluded(self, pred: str, args: tuple[str, ...]) -> bool:
@@ -53,8 +69,8 @@ class _SceneBuilder:
                 if len(set(mine.args)) != len(mine.args) and any(
                         binding[v] != a for v, a in zip(mine.args, args)):
                     continue
-                for (q, qargs), neg in self.facts.items():
-                    if q == other.pred and not neg and _agrees(binding, other.args, qargs):
+                for qargs in self._positive.get(other.pred, ()):
+                    if _agrees(binding, other.args, qargs):
                         return True
         return False
 
@@ -96,7 +112,7 @@ def random_scene(vocab: Vocabulary, program: Program, rng: random.Random, n_enti
 
 
 def _entity(b: _SceneBuilder, sort: str, rng: random.Random) -> str | None:
-    fit = [e for e in b.entities if b.fits(e, sort)]
+    fit = b.fitting((sort,))
     return rng.choice(fit) if fit else None
 
 
@@ -122,7 +138,7 @@ def _plant(b: _SceneBuilder, vocab: Vocabulary, by_head: dict[str, list[Clause]]
     for var, sorts in _place_sorts(vocab, clause).items():
         if var in binding:
             continue
-        fit = [e for e in b.entities if all(b.fits(e, s) for s in sorts)]
+        fit = b.fitting(tuple(sorts))
         if not fit:
             return
         binding[var] = rng.choice(fit)
