@@ -39,7 +39,7 @@ def no_traceback(r) -> None:
 def test_lint_clean_corpus_exits_0(clean):
     r = run_cli("lint", clean)
     assert r.code == 0, r.output
-    assert r.stdout.strip() == "4 rules in 1 files: 0 errors, 0 warnings"
+    assert r.stdout.strip() == "4 rules in 1 file: 0 errors, 0 warnings"
     assert r.stderr == ""
 
 
@@ -62,7 +62,7 @@ def test_lint_with_findings_exits_1(findings):
     # the source line and a caret under the finding
     assert "   6 |   fol forall x. Vehicle(x) & InPathOff(x, x) -> must Stop(x)\n" \
            + " " * 36 + "^^^^^^^^^" in out
-    assert out.rstrip().endswith("5 rules in 2 files: 3 errors, 1 warnings")
+    assert out.rstrip().endswith("5 rules in 2 files: 3 errors, 1 warning")
 
 
 def test_warnings_alone_are_findings(make_corpus):
@@ -70,7 +70,7 @@ def test_warnings_alone_are_findings(make_corpus):
                        + "  fol forall x, y. Stopped(x) -> may Proceed(x)\n")
     r = run_cli("lint", root)
     assert r.code == 1, r.output
-    assert "0 errors, 1 warnings" in r.stdout
+    assert "0 errors, 1 warning" in r.stdout
 
 
 def test_lint_paths_are_relative_to_the_working_folder(findings):
@@ -291,9 +291,7 @@ def test_no_arguments_shows_help():
     assert r.code in (0, 2) and "Usage" in r.output
 
 
-@pytest.mark.xfail(strict=True, reason="bug in cli/main.py: `golsc-rules --version` exits 2 "
-                   "with 'Missing command' (the option is not eager)")
-def test_version():
+def test_version_needs_no_command():
     import golsc_rules
 
     r = run_cli("--version")
@@ -324,7 +322,8 @@ def test_lint_from_another_folder_uses_the_bundled_corpus(tmp_path):
     assert r.code == (1 if expected.diagnostics else 0), r.output
     assert r.stdout.strip().splitlines()[-1] == (
         f"{len(corpus.rules)} rules in {len(corpus.files)} files: {expected.errors} errors, "
-        f"{expected.warnings} warnings")
+        f"{expected.warnings} warnings").replace(" 1 errors", " 1 error").replace(
+        " 1 warnings", " 1 warning")
 
 
 def test_list_and_show_from_another_folder(tmp_path):

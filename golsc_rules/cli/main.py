@@ -54,6 +54,11 @@ def _fail(exc: GolscError, code: int = EXIT_USAGE) -> None:
     raise typer.Exit(code)
 
 
+def _count(n: int, word: str) -> str:
+    """`1 file`, `2 files`, `0 errors`."""
+    return f"{n} {word}{'' if n == 1 else 's'}"
+
+
 def _split(values: Optional[list[str]]) -> list[str]:
     out: list[str] = []
     for v in values or []:
@@ -61,16 +66,22 @@ def _split(values: Optional[list[str]]) -> list[str]:
     return out
 
 
+def _print_version(value: bool) -> None:
+    """Eager: `golsc-rules --version` needs no command."""
+    if value:
+        typer.echo(f"golsc-rules {__version__}")
+        raise typer.Exit(EXIT_CLEAN)
+
+
 @app.callback()
 def main(debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of internal "
                                              "errors.")] = False,
-         version: Annotated[bool, typer.Option("--version", help="Print the version.")] = False
+         version: Annotated[bool, typer.Option("--version", help="Print the version.",
+                                               callback=_print_version, is_eager=True)] = False
          ) -> None:
     """golsc-rules: rules in FOL or structured English, checked and used."""
     _STATE["debug"] = debug
-    if version:
-        typer.echo(f"golsc-rules {__version__}")
-        raise typer.Exit(EXIT_CLEAN)
+    del version
 
 
 @app.command()
@@ -100,8 +111,9 @@ def lint(paths: PathsArg = None, vocab: VocabOpt = None,
         if diags:
             typer.echo(lint_render.render_text(diags, _lookup(result)))
             typer.echo("")
-        typer.echo(f"{len(result.corpus.rules)} rules in {len(result.corpus.files)} files: "
-                   f"{result.errors} errors, {result.warnings} warnings")
+        typer.echo(f"{_count(len(result.corpus.rules), 'rule')} in "
+                   f"{_count(len(result.corpus.files), 'file')}: "
+                   f"{_count(result.errors, 'error')}, {_count(result.warnings, 'warning')}")
         del lookup
     elif output_format is LintFormat.json:
         typer.echo(lint_render.render_json(diags))
