@@ -336,3 +336,15 @@ def test_list_and_show_from_another_folder(tmp_path):
     r = run_cli("show", first.id, "--as", "json", cwd=tmp_path)
     assert r.code == 0, r.output
     assert json.loads(r.stdout)["title"] == first.title
+
+
+def test_a_lone_file_against_the_bundled_vocabulary_has_no_usage_warnings(tmp_path):
+    """V205/V206 judge a corpus's use of its own vocabulary, not one new file's."""
+    path = tmp_path / "one.rules"
+    path.write_text('rule EX-001 "Yield to a pedestrian in your path"\n'
+                    '  handbook "Pedestrians and crosswalks > Crosswalks"\n'
+                    "  fol forall x, y. Vehicle(x) & Pedestrian(y) & InPathOf(y, x) -> "
+                    "must Yield(x, y)\n", encoding="utf-8")
+    r = run_cli("lint", str(path), cwd=tmp_path)
+    assert r.code == 0, r.output
+    assert r.stdout.strip() == "1 rule in 1 file: 0 errors, 0 warnings"

@@ -275,7 +275,7 @@ def list_rules(section: Annotated[Optional[str], typer.Option(
     for r in rules:
         modal = "/".join(m.words for m in r.logic.modalities)
         typer.echo(f"{r.id:<9} {modal:<9} {r.title}  [{r.citation.handbook}]")
-    typer.echo(f"{len(rules)} rules")
+    typer.echo(_count(len(rules), "rule"))
 
 
 class FactSyntax(str, Enum):

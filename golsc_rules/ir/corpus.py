@@ -34,6 +34,8 @@ class Corpus:
     chapters: tuple[str, ...]
     english: EnglishGrammar | None
     ast_rules: tuple[tuple[ast.ARule, RuleFile], ...]
+    # the rules brought no vocabulary and use the bundled one: its usage is not theirs to check
+    borrowed_vocabulary: bool = False
 
     def rule(self, rule_id: str) -> Rule | None:
         return next((r for r in self.rules if r.id == rule_id), None)
@@ -84,7 +86,8 @@ def load_corpus(paths: list[Path] | None = None, vocab_paths: list[Path] | None 
             raise GolscError(error("E110", f"no such file or folder: {p}", None,
                                    "check the path"))
     vocab_files = find_files(vocab_paths, ".vocab") if vocab_paths else find_files(paths, ".vocab")
-    if not vocab_files:
+    borrowed = not vocab_files
+    if borrowed:
         vocab_files = find_files([corpus_dir()], ".vocab")
     diags: list[Diagnostic] = []
     vocab, vdiags = build_vocabulary(vocab_files, {p: display_path(p) for p in vocab_files})
@@ -113,7 +116,8 @@ def load_corpus(paths: list[Path] | None = None, vocab_paths: list[Path] | None 
             if rule is not None:
                 rules.append(rule)
     chapters = load_chapters([p if p.is_dir() else p.parent for p in paths])
-    return Corpus(vocab, tuple(rules), tuple(files), chapters, english, tuple(ast_rules)), diags
+    return Corpus(vocab, tuple(rules), tuple(files), chapters, english, tuple(ast_rules),
+                  borrowed), diags
 
 
 def _load_file(path: Path) -> tuple[RuleFile, list[Diagnostic]]:

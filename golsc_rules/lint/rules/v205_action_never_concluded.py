@@ -20,6 +20,9 @@ class ActionNeverConcluded(LintRule):
     Derived predicates get their truth only from rules: one that nothing concludes is dead
     weight at best, and at worst makes a condition that mentions it silently unsatisfiable.
 
+    Not checked when the rules bring no vocabulary of their own and are read against the
+    bundled one: a single file of new rules is not expected to use the whole vocabulary.
+
     ## Example
     ```
     action PullOver(vehicle)
@@ -36,7 +39,7 @@ class ActionNeverConcluded(LintRule):
     name = "action-never-concluded"
 
     def check(self, corpus: Corpus) -> Iterable[Diagnostic]:
-        if not corpus.rules:
+        if not corpus.rules or corpus.borrowed_vocabulary:
             return
         concluded = {h.atom.pred for r in corpus.rules for h in r.logic.heads}
         for p in corpus.vocabulary.predicates.values():

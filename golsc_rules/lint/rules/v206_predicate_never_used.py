@@ -22,6 +22,9 @@ class PredicateNeverUsed(LintRule):
     selector will never send it and the probability engine gives it no weight. Usually it
     means a rule was forgotten or written with another predicate.
 
+    Not checked when the rules bring no vocabulary of their own and are read against the
+    bundled one: a single file of new rules is not expected to use the whole vocabulary.
+
     ## Example
     ```
     observable Tailgated(vehicle)
@@ -39,7 +42,7 @@ class PredicateNeverUsed(LintRule):
     severity = Severity.WARNING
 
     def check(self, corpus: Corpus) -> Iterable[Diagnostic]:
-        if not corpus.rules:
+        if not corpus.rules or corpus.borrowed_vocabulary:
             return
         used: set[str] = set()
         for r in corpus.rules:
