@@ -226,10 +226,14 @@ class Grounding:
                 level[key] = z3.Int("lvl_" + self.atom_text(*key))
         for key, var in self.idb.items():
             cases = self.support.get(key, [])
-            if key in level:
-                cases = [z3.And(case, *self._decreasing(inst, key, level, recursive))
-                         for case, inst in zip(cases, self.instances[key])]
-            self.solver.add(var == any_of(cases))
+            if key not in level:
+                self.solver.add(var == any_of(cases))
+                continue
+            # a recursive atom holds when a clause fires (whatever the levels) and only with a
+            # well-founded support; `var == any_of(leveled)` would let bad levels make it false
+            leveled = [z3.And(case, *self._decreasing(inst, key, level, recursive))
+                       for case, inst in zip(cases, self.instances[key])]
+            self.solver.add(z3.Implies(any_of(cases), var), z3.Implies(var, any_of(leveled)))
 
     def _decreasing(self, inst: Instance, key: Key, level: dict[Key, z3.ArithRef],
                     recursive: dict[str, int]) -> list[z3.BoolRef]:
