@@ -43,8 +43,11 @@ def scene_file(tmp_path: Path, data: dict, name: str = "scene.json") -> Path:
 
 
 def prove_json(corpus, capsys, path: Path, goal: str) -> tuple[int, dict]:
+    """The exit code and the JSON output, without the solver time (the one varying field)."""
     code = run_goal(corpus, path, goal, "json", 10.0)
-    return code, json.loads(capsys.readouterr().out)
+    out = json.loads(capsys.readouterr().out)
+    assert out["verdict"].pop("seconds") >= 0
+    return code, out
 
 
 # ---- entailed goals: proof trees ----------------------------------------------------------------
