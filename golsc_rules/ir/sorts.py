@@ -72,6 +72,8 @@ class _Inference:
         out: Sorts = {}
         for var in dict.fromkeys(v for b in branches for v in b):
             sorts = [b[var] for b in branches if var in b]
+            if len(sorts) < len(branches):
+                continue  # a branch that does not mention var does not narrow it (FD-002)
             sort: str | None = sorts[0][0]
             for s, _ in sorts[1:]:
                 sort = join(self.vocab, sort, s) if sort else None
