@@ -66,7 +66,8 @@ def _engine(rules: Optional[list[Path]], vocab: Optional[list[Path]]):  # type: 
         _bad_input(exc.diagnostics)
     errors = [d for d in diags if d.severity == Severity.ERROR]
     if errors:
-        typer.echo(f"error: the rules have {len(errors)} errors:", err=True)
+        n = len(errors)
+        typer.echo(f"error: the rules have {n} error{'s' if n != 1 else ''}:", err=True)
         _bad_input(errors)
     try:
         return corpus, compile_program(corpus)

@@ -36,7 +36,7 @@ def run_suite(engine: Engine, cases: Sequence[Case], rule_ids: Iterable[str]) ->
 
 def run_case(engine: Engine, case: Case) -> CaseResult:
     closure = engine.closure(case.scene)
-    checker = _Checker(engine, closure, _facts(case, closure))
+    checker = _Checker(engine, closure, _facts(case, closure), case.scene.sorts)
     goals = tuple(checker.goal(g) for g in case.goals)
     where = str(case.span) if case.span is not None else case.scene.path
     return CaseResult(case.id, case.title, where, goals)
@@ -56,8 +56,12 @@ def _facts(case: Case, closure: Closure) -> Facts:
 class _Checker:
     """Goal checks, proofs and explanations over one case's closure."""
 
-    def __init__(self, engine: Engine, closure: Closure, facts: Facts) -> None:
+    def __init__(self, engine: Engine, closure: Closure, facts: Facts,
+                 entities: dict[str, str]) -> None:
         self.engine = engine
+        self.entities = entities
+        vocab = engine.vocab
+        self.sort_preds = {vocab.sort_predicate(s): s for s in vocab.sorts} if vocab else {}
         self.closure = closure
         self.facts = facts
         self.sets = {k: set(v) for k, v in facts.items()}
@@ -165,8 +169,6 @@ class _Checker:
                 per_rule[clause.rule_id] = found
         order = sorted(per_rule, key=lambda r: (r not in required, per_rule[r][0], r))
         shown = [r for r in order if r in required] or order[:_SHOWN_RULES]
-        if len(shown) < _SHOWN_RULES:
-            shown += [r for r in order if r not in shown][:_SHOWN_RULES - len(shown)]
         lines = []
         for r in shown:
             first, *rest = per_rule[r][1]
@@ -215,25 +217,26 @@ class _Checker:
         for m in missing:
             text = _show(m, env)
             if m.kind is not Kind.DERIVED:
-                lines.append(f"missing {text} (not in the scene)")
+                lines.append(f"missing {text} ({self._absent_reason(m, env)})")
                 continue
             lines.append(f"missing {text} (does not follow)")
             if depth < 1 and all(a in env for a in m.args):
                 lines.extend("  " + x for x in self.why_not(_ground(m, env), (), depth + 1))
         return lines
 
+    def _absent_reason(self, lit: Lit, env: Env) -> str:
+        sort = self.sort_preds.get(lit.pred)
+        entity = env.get(lit.args[0]) if sort is not None else None
+        if entity is not None and entity in self.entities:
+            return f"{entity} is declared {self.entities[entity]}, not {sort}"
+        return "not in the scene"
+
     def _exception(self, aux: Lit) -> str:
         d = self.closure.derivation(Lit(aux.pred, aux.args, Kind.DERIVED))
         if d is None:
             return self.engine.exception_text(aux)
-        return " & ".join(str(p) for p in d.premises if not _is_sort_guard(p, self.engine))
-
-
-def _is_sort_guard(lit: Lit, engine: Engine) -> bool:
-    vocab = engine.vocab
-    if vocab is None or len(lit.args) != 1:
-        return False
-    return lit.pred in {vocab.sort_predicate(s) for s in vocab.sorts}
+        shown = [p for p in d.premises if p.pred not in self.sort_preds] or list(d.premises)
+        return " & ".join(map(str, shown))
 
 
 def _unify(head: Lit, lit: Lit) -> Env | None:
