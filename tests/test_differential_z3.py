@@ -1,0 +1,119 @@
+"""Differential tests: the closure engine equals the set of ground derived atoms Z3 proves
+entailed on the scene grounding (one grounding per scene: its model, then one check that no
+other model flips a derived atom)."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+from golsc_rules.closure import compile_program
+from golsc_rules.closure.generate import (
+    random_scene, workload_rules, workload_scene, workload_vocabulary)
+from golsc_rules.ir import formula as F
+from golsc_rules.ir.cases import load_cases
+from golsc_rules.ir.corpus import load_corpus
+from golsc_rules.ir.facts import GroundLiteral
+from golsc_rules.ir.program import Program
+from golsc_rules.ir.rules import Citation, Rule, RuleLogic
+from golsc_rules.ir.scene import Scene
+from golsc_rules.ir.vocabulary import Vocabulary
+from golsc_rules.logic.entail import consequences
+from golsc_rules.logic.verdict import SZS
+from golsc_rules.resources import corpus_dir
+
+
+@pytest.fixture(scope="module")
+def bundled():
+    corpus, _ = load_corpus()
+    return corpus, compile_program(corpus)
+
+
+def agree(vocab: Vocabulary, engine, scene: Scene) -> int:  # type: ignore[no-untyped-def]
+    """Assert Z3 and the closure give the same derived atoms; return how many there are."""
+    closure = [(a.pred, a.args) for a in engine.closure(scene).atoms()]
+    z3_says = consequences(vocab, engine.program, scene)
+    assert z3_says.verdict.status is SZS.THEOREM, z3_says.verdict.describe()
+    assert list(z3_says.atoms) == closure
+    return len(closure)
+
+
+def run_random_scenes(bundled, seed: int, count: int) -> tuple[int, int, int]:
+    corpus, engine = bundled
+    rng = random.Random(seed)
+    derived = blocked = negative = 0
+    for i in range(count):
+        scene = random_scene(corpus.vocabulary, engine.program, rng, rng.randint(2, 8))
+        try:
+            derived += agree(corpus.vocabulary, engine, scene)
+        except AssertionError as exc:
+            raise AssertionError(f"scene {i} of seed {seed}: {scene}") from exc
+        negative += len(scene.negative())
+        blocked += len(engine.closure(scene).atoms(hidden=True))
+    return derived, blocked - derived, negative
+
+
+def test_bundled_corpus_on_500_random_scenes(bundled):
+    derived, blocked, negative = run_random_scenes(bundled, 20240601, 500)
+    # the scenes exercise chains, exceptions that hold and reported-false facts
+    assert derived > 1000 and blocked > 1000 and negative > 300
+
+
+@pytest.mark.slow
+def test_bundled_corpus_on_3000_random_scenes(bundled):
+    derived, _, _ = run_random_scenes(bundled, 7, 3000)
+    assert derived > 6000
+
+
+def test_bundled_regression_case_scenes(bundled):
+    corpus, engine = bundled
+    cases, _ = load_cases([corpus_dir() / "tests"], corpus.vocabulary, corpus.english,
+                          {r.id for r in corpus.rules})
+    if not cases:
+        pytest.skip("no corpus regression cases")
+    assert sum(agree(corpus.vocabulary, engine, c.scene) for c in cases) > len(cases) // 2
+
+
+def test_generated_workload_agrees():
+    vocab = workload_vocabulary()
+    engine = compile_program(workload_rules(vocab, seed=3), vocab)
+    rng = random.Random(5)
+    total = 0
+    for n in (2, 5, 8, 20):
+        for dense in (False, True):
+            total += agree(vocab, engine, workload_scene(vocab, rng, n, dense))
+    assert total > 50
+
+
+def reach_rules() -> list[Rule]:
+    """Reachability with an exception: positive recursion, and `not` over a recursive atom."""
+    must = F.Modality.MUST
+    reach = F.Modal(must, F.Atom("Reach", ("x", "y")))
+    return [
+        Rule("TC-001", "edge", Citation("t"), RuleLogic(("x", "y"), F.Atom("Edge", ("x", "y")),
+                                                       (reach,)), ()),
+        Rule("TC-002", "chain", Citation("t"), RuleLogic(("x", "y"), F.Exists("z", F.And((
+            F.Modal(must, F.Atom("Reach", ("x", "z"))), F.Atom("Edge", ("z", "y"))))), (reach,),
+            F.Atom("Blocked", ("y",))), ()),
+        Rule("TC-003", "cut", Citation("t"), RuleLogic(("x",), F.Modal(must, F.Atom(
+            "Reach", ("x", "x"))), (F.Modal(must, F.Atom("Loop", ("x",))),)), ()),
+        Rule("TC-004", "free", Citation("t"), RuleLogic(("x",), F.Atom("Edge", ("x", "x")), (
+            F.Modal(must, F.Atom("Free", ("x",))),), F.Modal(must, F.Atom("Loop", ("x",)))), ())]
+
+
+def test_recursive_program_agrees_on_random_graphs():
+    engine = compile_program(reach_rules())
+    program: Program = engine.program
+    assert any(len(c) > 1 or c[0] == "MustReach" for c in program.components)
+    vocab = Vocabulary({}, {}, frozenset(), ())
+    rng = random.Random(11)
+    total = 0
+    for _ in range(60):
+        n = rng.randint(2, 9)
+        lits = [GroundLiteral(F.Atom("Edge", (f"n{rng.randrange(n)}", f"n{rng.randrange(n)}")))
+                for _ in range(rng.randint(1, 2 * n))]
+        lits += [GroundLiteral(F.Atom("Blocked", (f"n{rng.randrange(n)}",)))]
+        scene = Scene(tuple((f"n{i}", "node") for i in range(n)), tuple(dict.fromkeys(lits)))
+        total += agree(vocab, engine, scene)
+    assert total > 200
