@@ -13,7 +13,9 @@ Output is sorted; derivations depend only on the program and on the order of the
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 
 from golsc_rules.ir.corpus import Corpus
@@ -22,7 +24,7 @@ from golsc_rules.ir.program import Kind, Lit, Program, is_auxiliary, lower
 from golsc_rules.ir.rules import Rule
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
-from golsc_rules.closure.plan import Plan, compile_plan
+from golsc_rules.closure.plan import ClauseFn, Plan, compile_plan
 
 Key = object  # a value (arity 1), a tuple of values, or () (arity 0)
 Relations = dict[str, dict]
@@ -53,6 +55,25 @@ def _fact_key(lit: GroundLiteral | Lit) -> tuple[str, Key]:
     return name, to_key(lit.atom.args)
 
 
+@contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Pause Python's cyclic garbage collector while the closure allocates its atoms.
+
+    A closure makes tens of thousands of small acyclic objects (keys, derivations, `Lit`s);
+    with the collector on, they trigger collections that also walk everything else the
+    process holds. Reference counting frees them all the same; the young ones are collected
+    once when the collector resumes.
+    """
+    if not gc.isenabled():
+        yield
+        return
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.enable()
+
+
 @dataclass(frozen=True)
 class _Component:
     """Derived predicates evaluated together, and the clauses that define them."""
@@ -65,10 +86,13 @@ class _Component:
 class _State:
     """Relations and lazily built hash indexes; copy-on-write for `Engine.extend`."""
 
+    __slots__ = ("R", "arity", "indexes", "by_pred", "owned")
+
     def __init__(self, relations: Relations, arity: dict[str, int]) -> None:
         self.R = relations
         self.arity = arity
         self.indexes: dict[tuple[str, tuple[int, ...]], dict] = {}
+        self.by_pred: dict[str, list[tuple[tuple[int, ...], dict]]] = {}  # indexes of a pred
         self.owned: set[str] | None = None  # None: everything is ours
 
     def index(self, pred: str, positions: tuple[int, ...]) -> dict:
@@ -76,6 +100,7 @@ class _State:
         if found is None:
             found = self.indexes[(pred, positions)] = {}
             _fill(found, self.R.get(pred, {}), self.arity.get(pred, 0), positions)
+            self.by_pred.setdefault(pred, []).append((positions, found))
         return found
 
     def own(self, pred: str) -> None:
@@ -86,16 +111,18 @@ class _State:
         self.R[pred] = dict(self.R.get(pred, {}))
         for key in [k for k in self.indexes if k[0] == pred]:
             del self.indexes[key]
+        self.by_pred.pop(pred, None)
 
     def added(self, pred: str, keys: list) -> None:
+        """Keep the indexes of `pred` up to date with new atoms (no duplicates in `keys`)."""
         arity = self.arity.get(pred, 0)
-        for (name, positions), index in self.indexes.items():
-            if name == pred:
-                _fill(index, dict.fromkeys(keys), arity, positions)
+        for positions, index in self.by_pred.get(pred, ()):
+            _fill(index, keys, arity, positions)
 
     def copy(self) -> _State:
         out = _State(dict(self.R), self.arity)
         out.indexes = dict(self.indexes)
+        out.by_pred = {p: list(v) for p, v in self.by_pred.items()}
         out.owned = set()
         return out
 
@@ -116,29 +143,43 @@ def _fill(index: dict, keys: Iterable, arity: int, positions: tuple[int, ...]) -
 
 
 class Closure:
-    """Cn(facts + rules): every derived ground atom with one derivation. Read-only."""
+    """Cn(facts + rules): every derived ground atom with one derivation. Read-only.
 
-    def __init__(self, engine: Engine, facts: tuple[tuple[str, Key], ...], state: _State,
+    `facts` are the scene's literals the closure was computed from (for `Engine.extend`).
+    """
+
+    def __init__(self, engine: Engine, facts: tuple[GroundLiteral | Lit, ...], state: _State,
                  recomputed: bool = False) -> None:
         self.engine = engine
         self.facts = facts
         self._state = state
         self.recomputed = recomputed  # set by `Engine.extend` when it fell back
-
-    def _derived(self, hidden: bool) -> Iterator[tuple[str, Key]]:
-        for pred in self.engine.program.derived:
-            if hidden or not is_auxiliary(pred):
-                for key in self._state.R.get(pred, ()):
-                    yield pred, key
+        self._atoms: dict[bool, tuple[Lit, ...]] = {}
 
     def atoms(self, hidden: bool = False) -> tuple[Lit, ...]:
         """The derived atoms, sorted (exception auxiliaries only with `hidden`)."""
-        arity = self._state.arity
-        out = [Lit(p, from_key(k, arity[p]), Kind.DERIVED) for p, k in self._derived(hidden)]
-        return tuple(sorted(out, key=lambda a: (a.pred, a.args)))
+        found = self._atoms.get(hidden)
+        if found is None:
+            with _collector_paused():
+                found = self._atoms[hidden] = self._sorted_atoms(hidden)
+        return found
+
+    def _sorted_atoms(self, hidden: bool) -> tuple[Lit, ...]:
+        R, arity, derived = self._state.R, self._state.arity, Kind.DERIVED
+        out: list[Lit] = []
+        for pred in self.engine._sorted_preds[hidden]:
+            rel = R[pred]
+            if not rel:
+                continue
+            if arity[pred] == 1:  # sorting the values sorts the 1-tuples the same way
+                out += [Lit(pred, (k,), derived) for k in sorted(rel)]
+            else:
+                out += [Lit(pred, k, derived) for k in sorted(rel)]
+        return tuple(out)
 
     def __len__(self) -> int:
-        return sum(1 for _ in self._derived(False))
+        R = self._state.R
+        return sum(len(R[p]) for p in self.engine._sorted_preds[False])
 
     def __contains__(self, atom: object) -> bool:
         lit = self.engine.parse_atom(atom) if isinstance(atom, str) else atom
@@ -154,9 +195,13 @@ class Closure:
         found = self._state.R.get(lit.pred, {}).get(to_key(lit.args))
         if found is None:
             return None
-        ci, values = found
-        clause = self.engine.program.clauses[ci]
-        env = dict(zip(clause.variables, values))
+        if isinstance(found, int):  # every clause variable is in the head
+            clause = self.engine.program.clauses[found]
+            env = dict(zip(clause.head.args, lit.args))
+        else:
+            ci, values = found
+            clause = self.engine.program.clauses[ci]
+            env = dict(zip(clause.variables, values))
         ground = [Lit(b.pred, tuple(env[a] for a in b.args), b.kind, b.naf) for b in clause.body]
         return Derivation(Lit(lit.pred, lit.args, Kind.DERIVED), clause.rule_id,
                           tuple(g for g in ground if not g.naf), tuple(g for g in ground if g.naf))
@@ -183,12 +228,18 @@ class Engine:
         self._inputs = frozenset(program.inputs())
         self._naf = frozenset(b.name for c in program.clauses for b in c.body if b.naf)
         self._derived = frozenset(program.derived)
+        self._head = [c.head.name for c in program.clauses]
+        self._drivers = [tuple((i, c.body[i].name) for i in pos)
+                         for c, pos in zip(program.clauses, self._positive)]
+        self._fns: dict[tuple[int, int], ClauseFn] = {}
+        self._sorted_preds = {hidden: tuple(sorted(p for p in program.derived
+                                                   if hidden or not is_auxiliary(p)))
+                              for hidden in (False, True)}
 
     # ---- public ----------------------------------------------------------------------------
     def closure(self, scene: Scene | Iterable[GroundLiteral | Lit]) -> Closure:
         """Cn(scene + rules): the perfect model, with one derivation per derived atom."""
-        facts = scene.facts if isinstance(scene, Scene) else scene
-        return self._compute(tuple(_fact_key(f) for f in facts))
+        return self._compute(tuple(scene.facts if isinstance(scene, Scene) else scene))
 
     def extend(self, closure: Closure, new_facts: Iterable[GroundLiteral | Lit]) -> Closure:
         """The closure of closure.facts + new_facts, computed from the new atoms only.
@@ -199,7 +250,8 @@ class Engine:
         no longer hold; then the closure is recomputed from all the facts, and the result says
         so (`Closure.recomputed`). New entities need their sort facts among `new_facts`.
         """
-        keys = tuple(_fact_key(f) for f in new_facts)
+        new_facts = tuple(new_facts)
+        keys = [_fact_key(f) for f in new_facts]
         state = closure._state.copy()
         delta: dict[str, list] = {}
         for name, key in keys:
@@ -210,7 +262,7 @@ class Engine:
                     delta.setdefault(name, []).append(key)
         for name, new in delta.items():
             state.added(name, new)
-        everything = closure.facts + keys
+        everything = closure.facts + new_facts
         for comp in self._components:
             if self._incremental(state, comp, delta):
                 recomputed = self._compute(everything)
@@ -252,39 +304,58 @@ class Engine:
         return found
 
     # ---- evaluation ------------------------------------------------------------------------
-    def _compute(self, keys: tuple[tuple[str, Key], ...]) -> Closure:
-        state = self._initial(keys)
-        for comp in self._components:
-            self._full(state, comp)
-        return Closure(self, keys, state)
+    def _compute(self, facts: tuple[GroundLiteral | Lit, ...]) -> Closure:
+        with _collector_paused():
+            state = self._initial(facts)
+            for comp in self._components:
+                self._full(state, comp)
+        return Closure(self, facts, state)
 
-    def _initial(self, keys: tuple[tuple[str, Key], ...]) -> _State:
-        relations: Relations = {name: {} for name in self._inputs}
+    def _initial(self, facts: tuple[GroundLiteral | Lit, ...]) -> _State:
+        inputs: Relations = {name: {} for name in self._inputs}
+        for f in facts:
+            if type(f) is GroundLiteral:  # inlined `_fact_key`: the scene's facts are many
+                atom = f.atom
+                rel = inputs.get("~" + atom.pred if f.negated else atom.pred)
+                if rel is not None:
+                    args = atom.args
+                    rel[args[0] if len(args) == 1 else args] = None
+            else:
+                name, key = _fact_key(f)
+                if name in inputs:
+                    inputs[name][key] = None
         for pred in self.program.derived:
-            relations[pred] = {}
-        inputs = self._inputs
-        for name, key in keys:
-            if name in inputs:
-                relations[name][key] = None
-        return _State(relations, self._arity)
+            inputs[pred] = {}
+        return _State(inputs, self._arity)
+
+    def _fn(self, ci: int, driver: int) -> ClauseFn:
+        found = self._fns.get((ci, driver))
+        if found is None:
+            found = self._fns[(ci, driver)] = self.plan(ci, driver).fn
+        return found
 
     def _run(self, state: _State, ci: int, driver: int, source: Iterable) -> list:
-        head = self.program.clauses[ci].head.name
-        state.own(head)
-        new = self.plan(ci, driver).fn(state.R, state.index, source, ci)
-        if new:
+        head = self._head[ci]
+        if state.owned is not None:
+            state.own(head)
+        new = self._fn(ci, driver)(state.R, state.index, source, ci)
+        if new and head in state.by_pred:
             state.added(head, new)
         return new
 
     def _full(self, state: _State, comp: _Component) -> None:
-        R = state.R
+        R, drivers = state.R, self._drivers
         for ci in comp.exit_clauses:
-            needs = self._needs[ci]
-            if all(R[p] for p in needs):
-                positive = self._positive[ci]
-                body = self.program.clauses[ci].body
-                driver = min(positive, key=lambda i: len(R[body[i].name]))
-                self._run(state, ci, driver, R[body[driver].name])
+            best, size, source = -1, 0, None
+            for i, name in drivers[ci]:  # every positive premise is known; drive the smallest
+                rel = R[name]
+                if not rel:
+                    break
+                if best < 0 or len(rel) < size:
+                    best, size, source = i, len(rel), rel
+            else:
+                if source is not None:
+                    self._run(state, ci, best, source)
         if comp.rec_clauses:
             delta = {p: list(R[p]) for p in comp.preds if R[p]}
             self._rounds(state, comp, delta)
@@ -304,8 +375,7 @@ class Engine:
                     if d:
                         new = self._run(state, ci, j, d)
                         if new:
-                            new_delta.setdefault(self.program.clauses[ci].head.name, []) \
-                                .extend(new)
+                            new_delta.setdefault(self._head[ci], []).extend(new)
             for p, new in new_delta.items():
                 added.setdefault(p, []).extend(new)
             delta = new_delta

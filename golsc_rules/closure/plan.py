@@ -8,7 +8,8 @@ literal with the fewest unbound variables, preferring non-sort predicates (they 
 
 Relations are dicts keyed by the argument value (arity 1), a tuple (arity 2 and more) or ``()``
 (arity 0). A derived relation maps each atom to its derivation ``(clause index, values of the
-clause variables)``. An index ``(pred, positions)`` maps the values at those positions (a value,
+clause variables)``, or to the clause index alone when the head holds every clause variable
+(the atom's values are the values; no tuple per atom). An index ``(pred, positions)`` maps the values at those positions (a value,
 or a tuple when there are several) to the list of the values at the other positions.
 """
 
@@ -149,9 +150,13 @@ def compile_plan(clause: Clause, index: int, driver: int, big: Collection[str] =
     head = g.ground_key(clause.head)
     values = key_expr([g.var[v] for v in clause.variables]) if len(clause.variables) != 1 \
         else f"({g.var[clause.variables[0]]},)"
+    if set(clause.variables) <= set(clause.head.args):
+        values = "ci"  # the head's values give the derivation: no tuple per atom
+    else:
+        values = f"(ci, {values})"
     g.emit(f"k = {head}")
     g.emit("if k not in H:")
-    g.emit(f"    H[k] = (ci, {values})")
+    g.emit(f"    H[k] = {values}")
     g.emit("    new.append(k)")
     src = "\n".join([
         "def plan(R, I, D, ci):",
