@@ -9,8 +9,8 @@ import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
-
 from conftest import run_cli, write_corpus
+
 from golsc_rules.closure import compile_program
 from golsc_rules.ir.cases import load_cases
 from golsc_rules.ir.corpus import Corpus, load_corpus
@@ -83,7 +83,7 @@ def test_bundled_suite_passes_and_writes_junit(tmp_path):
     assert r.code == 0, r.output
     m = SUMMARY.match(last_line(r.stdout))
     assert m and int(m.group(1)) > 0 and m.group(2) == "0", r.stdout
-    assert re.search(r"^coverage: \d+ of \d+ rules exercised$", r.stdout, re.M)
+    assert re.search(r"^coverage: \d+ of \d+ rules exercised$", r.stdout, re.MULTILINE)
     root = ET.parse(junit).getroot()
     cases = root.findall(".//testcase")
     assert len(cases) == int(m.group(1))
@@ -163,7 +163,7 @@ def test_a_proof_without_the_required_rule_fails(planted_run):
 def test_a_missing_derived_premise_is_explained_one_level_down(planted_run):
     block = case_block(planted_run[0].stdout, "RW-029c-chain")
     assert "RW-029c: missing MustYield(v1, v2) (does not follow)" in block
-    assert re.search(r"^ +RW-008: missing InsideIntersection\(v2\)", block, re.M)
+    assert re.search(r"^ +RW-008: missing InsideIntersection\(v2\)", block, re.MULTILINE)
 
 
 def test_junit_of_planted_failures(planted_run):
@@ -294,8 +294,8 @@ test both "both rules conclude must Stop(v1); each can be named"
     ('test RW-008-x "no expectation"\n  entities v1: vehicle\n', "E142", ":1:1:"),
     ('test RW-008-x "unknown rule"\n  entities v1: vehicle\n  expect MustStop(v1) by RW-999\n',
      "E141", ":3:26:"),
-    ('test RW-008-x "a"\n  entities v1: vehicle\n  expect MustStop(v1)\n'
-     'test RW-008-x "b"\n  entities v1: vehicle\n  expect MustStop(v1)\n', "E143", ":4:1:"),
+    (('test RW-008-x "a"\n  entities v1: vehicle\n  expect MustStop(v1)\n'
+      'test RW-008-x "b"\n  entities v1: vehicle\n  expect MustStop(v1)\n'), "E143", ":4:1:"),
     ('test RW-008-x "not a goal"\n  entities v1: vehicle\n  expect Stopped(v1)\n', "E140",
      ":3:10:"),
     ('test RW-008-x "syntax"\n  entities v1 vehicle\n', "E100", ":2:15:"),

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from enum import Enum
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 
@@ -19,12 +19,12 @@ class TestFormat(str, Enum):
     json = "json"
 
 
-PathsArg = Annotated[Optional[list[Path]], typer.Argument(
+PathsArg = Annotated[list[Path] | None, typer.Argument(
     help="Test files (*.tests) or folders (default: the bundled suite, corpus/tests).",
     show_default=False)]
-RulesOpt = Annotated[Optional[list[Path]], typer.Option(
+RulesOpt = Annotated[list[Path] | None, typer.Option(
     "--rules", help="Rule files or folders (default: the bundled corpus).", show_default=False)]
-VocabOpt = Annotated[Optional[list[Path]], typer.Option(
+VocabOpt = Annotated[list[Path] | None, typer.Option(
     "--vocab", help="Vocabulary files or folders (default: those found with the rules, else the "
     "bundled vocabulary).", show_default=False)]
 
@@ -56,7 +56,7 @@ def _bad_input(diags: list[Diagnostic]) -> None:
     raise typer.Exit(EXIT_USAGE)
 
 
-def _engine(rules: Optional[list[Path]], vocab: Optional[list[Path]]):  # type: ignore[no-untyped-def]
+def _engine(rules: list[Path] | None, vocab: list[Path] | None):  # type: ignore[no-untyped-def]
     from golsc_rules.closure import compile_program
     from golsc_rules.ir.corpus import load_corpus
 
@@ -75,7 +75,7 @@ def _engine(rules: Optional[list[Path]], vocab: Optional[list[Path]]):  # type: 
         _bad_input(exc.diagnostics)
 
 
-def _cases(paths: Optional[list[Path]], corpus):  # type: ignore[no-untyped-def]
+def _cases(paths: list[Path] | None, corpus):  # type: ignore[no-untyped-def]
     from golsc_rules.ir.cases import load_cases
     from golsc_rules.ir.corpus import find_files
     from golsc_rules.resources import corpus_dir
@@ -98,14 +98,13 @@ def _cases(paths: Optional[list[Path]], corpus):  # type: ignore[no-untyped-def]
 def test(paths: PathsArg = None, rules: RulesOpt = None, vocab: VocabOpt = None,
          verbose: Annotated[bool, typer.Option("--verbose", "-v", help="Also show the proof "
                                                "of every goal that passes.")] = False,
-         junit: Annotated[Optional[Path], typer.Option(
+         junit: Annotated[Path | None, typer.Option(
              "--junit", help="Also write the results as JUnit XML to this file.")] = None,
          output_format: Annotated[TestFormat, typer.Option(
              "--format", help="Output format.")] = TestFormat.text) -> None:
     """Run regression cases: a scene, goals that must (`expect`, optionally `by` rules) or must
     not (`reject`) follow. Exit 0 all pass, 1 a failure, 2 bad input."""
-    from golsc_rules.testing import run_suite
-    from golsc_rules.testing import report
+    from golsc_rules.testing import report, run_suite
 
     corpus, engine = _engine(rules, vocab)
     cases = _cases(paths, corpus)
