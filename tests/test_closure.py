@@ -3,6 +3,7 @@ and the `closure` / `export` commands."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import random
 from pathlib import Path
@@ -11,7 +12,7 @@ import pytest
 
 from conftest import VOCAB_TEXT, run_cli, write_corpus
 from golsc_rules.closure import compile_program
-from golsc_rules.closure.generate import random_scene
+from golsc_rules.closure.generate import random_scene, workload_rules, workload_vocabulary
 from golsc_rules.errors import Severity
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.corpus import Corpus, load_corpus
@@ -211,6 +212,78 @@ def test_extend_agrees_with_the_full_closure_on_random_corpus_scenes():
         cut = rng.randint(0, len(rest))
         part = engine.extend(engine.closure(sorts + rest[:cut]), rest[cut:])
         assert part.atoms(hidden=True) == engine.closure(s).atoms(hidden=True)
+
+
+# ---- what the speed work must keep ------------------------------------------------------------
+def test_derivation_of_a_clause_whose_head_holds_every_variable(corpus_of):
+    # such atoms keep only their clause index; the premises come back from the head's values
+    c = corpus_of(("TT-001", "forall x, y. InPathOf(y, x) & PathsCross(x, y) -> must Yield(x, y)"),
+                  ("TT-002", "forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x)"))
+    cl = compile_program(c).closure(scene(c, V1P1, ["InPathOf(p1, v1)", "PathsCross(v1, p1)",
+                                                   "~CanSee(v1, p1)"]))
+    d = cl.derivation("MustYield(v1, p1)")
+    assert d is not None and d.rule_id == "TT-001"
+    assert [str(p) for p in d.premises] == ["InPathOf(p1, v1)", "PathsCross(v1, p1)"]
+    stop = cl.derivation("MustStop(v1)")  # y is not in the head: its value is kept
+    assert stop is not None and [str(p) for p in stop.premises] == [
+        "PathsCross(v1, p1)", "~CanSee(v1, p1)"]
+    assert cl.derivation("MustYield(p1, v1)") is None
+
+
+def test_atoms_sorted_across_predicates_and_arities_and_read_once(corpus_of):
+    c = corpus_of(("TT-001", "forall x, y. InPathOf(y, x) -> must Yield(x, y)"),
+                  ("TT-002", "forall x, y. InPathOf(y, x) -> must Stop(x)"))
+    ents = {"v2": "vehicle", "v1": "vehicle", "p1": "pedestrian", "p0": "pedestrian"}
+    cl = compile_program(c).closure(scene(c, ents, [
+        "InPathOf(p1, v2)", "InPathOf(p0, v2)", "InPathOf(p1, v1)"]))
+    assert [str(a) for a in cl.atoms()] == [
+        "MustStop(v1)", "MustStop(v2)", "MustYield(v1, p1)", "MustYield(v2, p0)",
+        "MustYield(v2, p1)"]
+    assert all(a.kind is Kind.DERIVED and not a.naf for a in cl.atoms())
+    assert cl.atoms() is cl.atoms() and len(cl) == 5
+
+
+def test_literal_facts_give_the_same_closure_as_ground_literals():
+    engine = compile_program(_transitive())
+    pairs = [(0, 1), (1, 2), (2, 0), (3, 3)]
+    as_lits = [Lit("Edge", (f"n{a}", f"n{b}")) for a, b in pairs]
+    assert engine.closure(as_lits).derivations() == engine.closure(edges(pairs)).derivations()
+
+
+def test_the_garbage_collector_is_left_as_it_was():
+    import gc
+
+    engine = compile_program(_transitive())
+    assert gc.isenabled()
+    engine.closure(edges([(0, 1), (1, 2)])).atoms()
+    assert gc.isenabled()
+    gc.disable()
+    try:
+        assert len(engine.closure(edges([(0, 1), (1, 2)]))) == 3
+        assert not gc.isenabled()
+    finally:
+        gc.enable()
+
+
+def test_extend_keeps_the_facts_it_was_computed_from():
+    engine = compile_program(_transitive())
+    before = engine.closure(edges([(0, 1)]))
+    after = engine.extend(before, edges([(1, 2)]))
+    assert after.facts == tuple(edges([(0, 1), (1, 2)]))
+    assert after.atoms() == engine.closure(after.facts).atoms()
+
+
+def test_scene_generator_is_unchanged_and_fast_for_thousands_of_entities():
+    vocab = workload_vocabulary()
+    program = compile_program(workload_rules(vocab, seed=0), vocab).program
+    a = random_scene(vocab, program, random.Random(3), 40)
+    text = "\n".join(map(str, a.facts))  # the scene the generator made before its caches
+    assert len(a.facts) == 307 and hashlib.sha256(text.encode()).hexdigest()[:16] == \
+        "0a45ef1b184f0e48"
+    corpus, _ = load_corpus()
+    engine = compile_program(corpus)
+    big = random_scene(corpus.vocabulary, engine.program, random.Random(3), 2000)
+    assert len(big.entities) == 2000 and len(big.facts) > 8000  # took 10 s before the caches
 
 
 # ---- the commands ------------------------------------------------------------------------------

@@ -1,0 +1,27 @@
+"""Smoke test of bench/bench_closure.py --quick: it runs, and ours and clingo derive the same
+atoms on every row (no timing is asserted: the machine is shared)."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+from conftest import REPO
+
+pytest.importorskip("clingo")
+
+
+def test_quick_closure_bench_agrees_with_clingo_on_every_row():
+    out = subprocess.run([sys.executable, str(REPO / "bench" / "bench_closure.py"), "--quick"],
+                         capture_output=True, text=True, timeout=300, check=False)
+    assert out.returncode == 0, out.stdout + out.stderr
+    rows = [line for line in out.stdout.splitlines() if line.startswith("| corpus")
+            or line.startswith("| generated")]
+    assert len(rows) == 8, out.stdout
+    for row in rows:
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        assert cells[-1] == "yes", row
+        assert int(cells[3].replace(",", "")) > 0, row  # something was derived
+        assert all(float(c.split()[0].replace(",", "")) > 0 for c in cells[4:10]), row
