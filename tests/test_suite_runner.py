@@ -320,6 +320,12 @@ def test_a_folder_without_test_files_exits_2(tmp_path):
     assert "no .tests files found" in r.stderr
 
 
+def test_a_file_without_cases_exits_2(tmp_path):
+    r = run_cli("test", planted(tmp_path, "# only a comment\n"))
+    assert r.code == 2
+    assert "E110 error: no test cases in" in r.stderr
+
+
 def test_rules_with_errors_exit_2_with_their_diagnostics(make_corpus, tmp_path):
     bad = make_corpus('rule TS-001 "t"\n  handbook "Right-of-way and intersections > X"\n'
                       '  fol forall x. Vehicle(x) & Stoped(x) -> must Stop(x)\n')

@@ -92,6 +92,9 @@ def _cases(paths: list[Path] | None, corpus):  # type: ignore[no-untyped-def]
                               {r.id for r in corpus.rules})
     if diags:
         _bad_input(diags)
+    if not cases:
+        _bad_input([error("E110", f"no test cases in {', '.join(map(str, targets))}", None,
+                          "add a `test ID \"title\"` block with an `expect` or a `reject`")])
     return cases
 
 

@@ -180,37 +180,40 @@ class _Checker:
         return tuple(lines)
 
     def _nearest(self, clause: Clause, env: Env, depth: int) -> tuple[int, list[str]] | None:
-        """The grounding of the clause body with the fewest missing premises: (cost, lines)."""
-        positives = [b for b in clause.body if not b.naf]
-        best: list[tuple[int, Env, list[Lit]]] = []
-        steps = [0]
-
-        def walk(i: int, e: Env, missing: list[Lit]) -> None:
-            steps[0] += 1
-            if steps[0] > _SEARCH_LIMIT or (best and len(missing) >= best[0][0] > 0):
-                return
-            if i == len(positives):
-                if not best or len(missing) < best[0][0]:
-                    best[:] = [(len(missing), e, missing)]
-                return
-            options = self._options(positives[i], e)
-            if not options:
-                walk(i + 1, e, missing + [positives[i]])
-            for o in options:
-                walk(i + 1, o, missing)
-                if best and best[0][0] == 0:
-                    return
-
-        walk(0, env, [])
-        if not best:
+        """What keeps the clause from firing on `env`, at its closest grounding: (cost, lines)."""
+        found = self._closest([b for b in clause.body if not b.naf], env)
+        if found is None:
             return None
-        _, e, missing = best[0]
+        e, missing = found
         if missing:
             return len(missing), self._missing_lines(missing, e, depth)
         held = [_ground(b, e) for b in clause.body if b.naf and self.holds(_ground(b, e))]
         if held:
             return 1, [f"exception holds: {self._exception(h)}" for h in held]
         return None  # it fires: not a miss (cannot happen for a goal that does not hold)
+
+    def _closest(self, body: list[Lit], env: Env) -> tuple[Env, list[Lit]] | None:
+        """The grounding of the positive literals that leaves the fewest of them unmatched
+        (depth-first, body order, facts sorted: the first such grounding is kept)."""
+        best: list[tuple[Env, list[Lit]]] = []
+        steps = [0]
+
+        def walk(i: int, e: Env, missing: list[Lit]) -> None:
+            steps[0] += 1
+            done = bool(best) and not best[0][1]
+            if done or steps[0] > _SEARCH_LIMIT or (best and len(missing) >= len(best[0][1])):
+                return
+            if i == len(body):
+                best[:] = [(e, missing)]
+                return
+            options = self._options(body[i], e)
+            for o in options:
+                walk(i + 1, o, missing)
+            if not options:
+                walk(i + 1, e, [*missing, body[i]])
+
+        walk(0, env, [])
+        return best[0] if best else None
 
     def _missing_lines(self, missing: list[Lit], env: Env, depth: int) -> list[str]:
         lines = []
