@@ -8,7 +8,8 @@ for each, the premises missing from the scene or the closure, or the exception t
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+import itertools
+from collections.abc import Callable, Iterable, Iterator, Sequence
 
 from golsc_rules.closure import Closure, Engine
 from golsc_rules.ir.cases import Case, Goal
@@ -19,6 +20,7 @@ Facts = dict[str, list[tuple[str, ...]]]
 Env = dict[str, str]
 
 _SEARCH_LIMIT = 20000  # [matching steps] per clause, a guard against pathological bodies
+_ALTERNATIVES = 64  # derivations of one atom tried when looking for a proof that uses a rule
 _SHOWN_RULES = 3  # rules explained for a goal that does not follow (required ones always)
 
 
@@ -95,7 +97,7 @@ class _Checker:
                           lambda p: self.proof(p, stack | {lit}), stack | {lit})
 
     def _step(self, lit: Lit, rule_id: str, premises: Sequence[Lit], absent: Sequence[Lit],
-              sub, stack: frozenset[Lit]) -> ProofStep:  # type: ignore[no-untyped-def]
+              sub: Callable[[Lit], ProofStep | None], stack: frozenset[Lit]) -> ProofStep:
         children = tuple(sub(p) for p in premises
                          if p.kind is Kind.DERIVED and not p.naf and p not in stack)
         return ProofStep(str(lit), rule_id, tuple(map(str, premises)),
@@ -107,7 +109,7 @@ class _Checker:
         """A proof of `lit` that uses as many of the wanted rules as any derivation offers
         (greedy per atom: the derivation whose sub-proofs cover most of them)."""
         best: tuple[int, ProofStep] | None = None
-        for clause, env in self.derivations(lit):
+        for clause, env in itertools.islice(self.derivations(lit), _ALTERNATIVES):
             premises = [_ground(b, env) for b in clause.body if not b.naf]
             if any(p in stack for p in premises if p.kind is Kind.DERIVED):
                 continue
