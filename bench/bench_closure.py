@@ -39,7 +39,11 @@ import clingo
 
 from golsc_rules.closure import Engine, compile_program
 from golsc_rules.closure.generate import (
-    random_scene, workload_rules, workload_scene, workload_vocabulary)
+    random_scene,
+    workload_rules,
+    workload_scene,
+    workload_vocabulary,
+)
 from golsc_rules.export import asp
 from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.ir.program import Lit, lower

@@ -7,7 +7,6 @@ import subprocess
 import sys
 
 import pytest
-
 from conftest import REPO
 
 pytest.importorskip("clingo")
@@ -17,8 +16,8 @@ def test_quick_closure_bench_agrees_with_clingo_on_every_row():
     out = subprocess.run([sys.executable, str(REPO / "bench" / "bench_closure.py"), "--quick"],
                          capture_output=True, text=True, timeout=300, check=False)
     assert out.returncode == 0, out.stdout + out.stderr
-    rows = [line for line in out.stdout.splitlines() if line.startswith("| corpus")
-            or line.startswith("| generated")]
+    rows = [line for line in out.stdout.splitlines()
+            if line.startswith(("| corpus", "| generated"))]
     assert len(rows) == 8, out.stdout
     for row in rows:
         cells = [c.strip() for c in row.strip("|").split("|")]

@@ -9,8 +9,8 @@ import random
 from pathlib import Path
 
 import pytest
-
 from conftest import VOCAB_TEXT, run_cli, write_corpus
+
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import random_scene, workload_rules, workload_vocabulary
 from golsc_rules.errors import Severity
@@ -71,8 +71,8 @@ def test_explicit_negation_needs_a_reported_false_fact(corpus_of):
 
 
 def test_an_exception_blocks_its_conclusion(corpus_of):
-    c = corpus_of(("TT-001", "forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x) "
-                   "unless EmergencyVehicle(x) & EmergencyMode(x)"))
+    c = corpus_of(("TT-001", ("forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x) "
+                   "unless EmergencyVehicle(x) & EmergencyMode(x)")))
     ents = {"e1": "emergency_vehicle", "v1": "vehicle", "p1": "pedestrian"}
     base = ["PathsCross(e1, p1)", "~CanSee(e1, p1)", "PathsCross(v1, p1)", "~CanSee(v1, p1)"]
     assert derived(c, ents, base) == ["MustStop(e1)", "MustStop(v1)"]
@@ -89,8 +89,8 @@ def test_an_exception_blocks_its_conclusion(corpus_of):
 
 def test_exceptions_over_conclusions_across_strata(corpus_of):
     c = corpus_of(("TT-001", "forall x, y. InPathOf(y, x) -> must Yield(x, y)"),
-                  ("TT-002", "forall x. Stopped(x) -> may Proceed(x) "
-                   "unless (exists y. must Yield(x, y))"),
+                  ("TT-002", ("forall x. Stopped(x) -> may Proceed(x) "
+                   "unless (exists y. must Yield(x, y))")),
                   ("TT-003", "forall x, y. may Proceed(x) & PathsCross(x, y) -> should Yield(x, y)"))
     ents = {"v1": "vehicle", "v2": "vehicle", "p1": "pedestrian"}
     facts = ["Stopped(v1)", "Stopped(v2)", "InPathOf(p1, v1)", "PathsCross(v1, p1)",
@@ -103,8 +103,8 @@ def test_exceptions_over_conclusions_across_strata(corpus_of):
 
 
 def test_disjunctive_and_existential_bodies(corpus_of):
-    c = corpus_of(("TT-001", "forall x. Stopped(x) & (TurningLeft(x) | (exists y. InPathOf(y, x)))"
-                   " -> must Stop(x)"))
+    c = corpus_of(("TT-001", ("forall x. Stopped(x) & (TurningLeft(x) | (exists y. InPathOf(y, x)))"
+                   " -> must Stop(x)")))
     ents = {"v1": "vehicle", "v2": "vehicle", "v3": "vehicle", "p1": "pedestrian"}
     facts = ["Stopped(v1)", "TurningLeft(v1)", "Stopped(v2)", "InPathOf(p1, v2)",
              "InPathOf(p1, v3)", "TurningLeft(p1)"]
@@ -112,8 +112,8 @@ def test_disjunctive_and_existential_bodies(corpus_of):
 
 
 def test_shadowed_exists_is_a_new_variable(corpus_of):
-    c = corpus_of(("TT-001", "forall x, y. PathsCross(x, y) -> must Yield(x, y) "
-                   "unless (exists y. InPathOf(y, x) & Stopped(y))"))
+    c = corpus_of(("TT-001", ("forall x, y. PathsCross(x, y) -> must Yield(x, y) "
+                   "unless (exists y. InPathOf(y, x) & Stopped(y))")))
     ents = {"v1": "vehicle", "v2": "vehicle", "p1": "pedestrian"}
     # the inner y is p1, not the outer v2: the exception holds
     assert derived(c, ents, ["PathsCross(v1, v2)", "InPathOf(p1, v1)", "Stopped(p1)"]) == []
@@ -186,8 +186,8 @@ def test_extend_from_new_atoms_equals_the_full_closure():
 
 
 def test_extend_recomputes_when_an_exception_gains_an_atom(corpus_of):
-    c = corpus_of(("TT-001", "forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x) "
-                   "unless EmergencyVehicle(x) & EmergencyMode(x)"),
+    c = corpus_of(("TT-001", ("forall x, y. PathsCross(x, y) & ~CanSee(x, y) -> must Stop(x) "
+                   "unless EmergencyVehicle(x) & EmergencyMode(x)")),
                   ("TT-002", "forall x. Stopped(x) -> may Proceed(x)"))
     engine = compile_program(c)
     ents = {"e1": "emergency_vehicle", "p1": "pedestrian"}
@@ -248,6 +248,31 @@ def test_literal_facts_give_the_same_closure_as_ground_literals():
     pairs = [(0, 1), (1, 2), (2, 0), (3, 3)]
     as_lits = [Lit("Edge", (f"n{a}", f"n{b}")) for a, b in pairs]
     assert engine.closure(as_lits).derivations() == engine.closure(edges(pairs)).derivations()
+
+
+def _interpreted_only(engine):  # type: ignore[no-untyped-def]
+    """The engine with every plan interpreted, never compiled."""
+    from golsc_rules.closure.plan import interpret_plan
+
+    engine.plan = lambda ci, d: interpret_plan(engine.program.clauses[ci], ci, d, engine._big)
+    return engine
+
+
+def test_interpreted_plans_keep_the_derivations_of_compiled_ones():
+    corpus, _ = load_corpus()
+    compiled, interpreted = compile_program(corpus), _interpreted_only(compile_program(corpus))
+    rng = random.Random(12)
+    for _ in range(40):
+        s = random_scene(corpus.vocabulary, compiled.program, rng, rng.randint(2, 30), 3.0)
+        for _ in range(2):  # the second closure runs the compiled plans
+            assert compiled.closure(s).derivations(hidden=True) == \
+                interpreted.closure(s).derivations(hidden=True)
+    pairs = [(i, (i * 7 + 3) % 11) for i in range(11)] + [(4, 4), (2, 9)]
+    slow = _interpreted_only(compile_program(_transitive()))
+    fast = compile_program(_transitive())
+    for _ in range(2):
+        assert slow.closure(edges(pairs)).derivations() == fast.closure(edges(pairs)).derivations()
+    assert compile_program(_transitive()).plan(0, 0).source.startswith("def plan(")
 
 
 def test_the_garbage_collector_is_left_as_it_was():

@@ -18,13 +18,13 @@ from collections.abc import Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 
+from golsc_rules.closure.plan import ClauseFn, Plan, compile_plan, interpret_plan
 from golsc_rules.ir.corpus import Corpus
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.program import Kind, Lit, Program, is_auxiliary, lower
 from golsc_rules.ir.rules import Rule
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
-from golsc_rules.closure.plan import ClauseFn, Plan, compile_plan
 
 Key = object  # a value (arity 1), a tuple of values, or () (arity 0)
 Relations = dict[str, dict]
@@ -86,7 +86,7 @@ class _Component:
 class _State:
     """Relations and lazily built hash indexes; copy-on-write for `Engine.extend`."""
 
-    __slots__ = ("R", "arity", "indexes", "by_pred", "owned")
+    __slots__ = ("R", "arity", "by_pred", "indexes", "owned")
 
     def __init__(self, relations: Relations, arity: dict[str, int]) -> None:
         self.R = relations
@@ -231,7 +231,8 @@ class Engine:
         self._head = [c.head.name for c in program.clauses]
         self._drivers = [tuple((i, c.body[i].name) for i in pos)
                          for c, pos in zip(program.clauses, self._positive)]
-        self._fns: dict[tuple[int, int], ClauseFn] = {}
+        self._fns: dict[tuple[int, int], ClauseFn] = {}  # compiled plans
+        self._once: dict[tuple[int, int], ClauseFn] = {}  # interpreted, run once so far
         self._sorted_preds = {hidden: tuple(sorted(p for p in program.derived
                                                    if hidden or not is_auxiliary(p)))
                               for hidden in (False, True)}
@@ -330,8 +331,17 @@ class Engine:
 
     def _fn(self, ci: int, driver: int) -> ClauseFn:
         found = self._fns.get((ci, driver))
-        if found is None:
-            found = self._fns[(ci, driver)] = self.plan(ci, driver).fn
+        return found if found is not None else self._first_uses(ci, driver)
+
+    def _first_uses(self, ci: int, driver: int) -> ClauseFn:
+        """A plan's first run is interpreted; the second compiles it (compiling takes longer
+        than a small join, and many plans of a program run once per process, or never)."""
+        key = (ci, driver)
+        if self._once.pop(key, None) is not None:
+            found = self._fns[key] = self.plan(ci, driver).fn
+            return found
+        found = self._once[key] = interpret_plan(self.program.clauses[ci], ci, driver,
+                                                 self._big).fn
         return found
 
     def _run(self, state: _State, ci: int, driver: int, source: Iterable) -> list:

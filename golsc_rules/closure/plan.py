@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Collection
 from dataclasses import dataclass
+from operator import itemgetter
 
 from golsc_rules.ir.program import Clause, Lit
 
@@ -27,7 +28,8 @@ Index = tuple[str, tuple[int, ...]]
 
 @dataclass(frozen=True)
 class Plan:
-    """A compiled join plan: its function, the indexes it reads, its source (for debugging)."""
+    """A join plan: its function, the indexes it reads, its source (for debugging; empty for an
+    interpreted plan)."""
 
     fn: ClauseFn
     indexes: tuple[Index, ...]
@@ -41,58 +43,85 @@ def key_expr(names: list[str]) -> str:
     return "(" + ", ".join(names) + ")"
 
 
-class _Gen:
-    """Source of one plan function, built line by line."""
+# The steps of a plan, as data: the interpreter (`_interpreted`) runs exactly the loops and
+# tests of the generated source, in the same order, so both keep the same first derivation.
+# A source is ("D",), ("rel", slot, copy) or ("index", slot, bound variable numbers); a slot is
+# a preamble entry (a relation or an index fetched once per call).
+_Source = tuple
+# ("loop", source, variable number or -1 per element component, [(component, variable)]),
+# ("test", [(slot, key variable numbers, negated)]) or ("emit", head variables, keep values)
+_Op = tuple
 
-    def __init__(self, clause: Clause) -> None:
+
+class _Gen:
+    """Source of one plan function, built line by line, and the same steps as data."""
+
+    def __init__(self, clause: Clause, text: bool = True) -> None:
         self.clause = clause
-        self.var = {v: f"v{i}" for i, v in enumerate(clause.variables)}
+        self.variables = clause.variables
+        self.num = {v: i for i, v in enumerate(self.variables)}
+        self.var = {v: f"v{i}" for v, i in self.num.items()}
         self.bound: set[str] = set()
+        self.text = text  # False: the steps as data only (`interpret_plan`)
         self.lines: list[str] = []
         self.depth = 1
         self.preamble: list[str] = []
+        self.slots: list[tuple[str, str, tuple[int, ...]]] = []  # ("rel" | "index", pred, pos)
+        self.ops: list[_Op] = []
         self.indexes: list[Index] = []
         self.tmp = 0
 
     def emit(self, line: str) -> None:
-        self.lines.append("    " * self.depth + line)
+        if self.text:
+            self.lines.append("    " * self.depth + line)
 
     def rel(self, lit: Lit) -> str:
         name = f"r_{len(self.preamble)}"
         self.preamble.append(f"    {name} = R.get({lit.name!r}, EMPTY)")
+        self.slots.append(("rel", lit.name, ()))
         return name
 
     def index(self, lit: Lit, positions: tuple[int, ...]) -> str:
         name = f"i_{len(self.preamble)}"
         self.preamble.append(f"    {name} = I({lit.name!r}, {positions!r})")
+        self.slots.append(("index", lit.name, positions))
         self.indexes.append((lit.name, positions))
         return name
 
-    def pattern(self, args: list[str]) -> tuple[str, list[str]]:
-        """Unpack target for values of `args`, binding free ones; equality tests for repeats."""
+    def pattern(self, args: list[str]) -> tuple[str, list[str], list[int], list[tuple[int, int]]]:
+        """Unpack target for values of `args`, binding free ones; equality tests for repeats.
+        Also as data: the variable bound by each component (-1: a test) and the tests."""
         targets, tests, seen = [], [], {}
-        for a in args:
+        numbers: list[int] = []
+        checks: list[tuple[int, int]] = []
+        for k, a in enumerate(args):
             if a in self.bound or a in seen:
                 t = f"t{self.tmp}"
                 self.tmp += 1
                 targets.append(t)
                 tests.append(f"{t} == {self.var[a] if a in self.bound else seen[a]}")
+                numbers.append(-1)
+                checks.append((k, self.num[a]))
             else:
                 seen[a] = self.var[a]
                 targets.append(self.var[a])
+                numbers.append(self.num[a])
         self.bound.update(seen)
         target = targets[0] if len(targets) == 1 else ", ".join(targets) or "_"
-        return target, tests
+        return target, tests, numbers, checks
 
-    def loop(self, source: str, args: list[str]) -> None:
-        target, tests = self.pattern(args)
+    def loop(self, source: str, args: list[str], src: _Source) -> None:
+        target, tests, numbers, checks = self.pattern(args)
         self.emit(f"for {target} in {source}:")
+        self.ops.append(("loop", src, tuple(numbers), tuple(checks)))
         self.depth += 1
         if tests:
-            self.test(tests)
+            self.emit(f"if {' and '.join(tests)}:")
+            self.depth += 1
 
-    def test(self, conds: list[str]) -> None:
+    def test(self, conds: list[str], data: list[tuple[int, tuple[int, ...], bool]]) -> None:
         self.emit(f"if {' and '.join(conds)}:")
+        self.ops.append(("test", tuple(data)))
         self.depth += 1
 
     def ground_key(self, lit: Lit) -> str:
@@ -121,51 +150,157 @@ def _order(rest: list[Lit], bound: set[str], big: Collection[str]) -> list[Lit]:
     return out
 
 
-def compile_plan(clause: Clause, index: int, driver: int, big: Collection[str] = ()) -> Plan:
-    """Compile the clause's join, driven by body literal number `driver` (a positive one)."""
-    g = _Gen(clause)
+def _generate(clause: Clause, driver: int, big: Collection[str], text: bool = True) -> _Gen:
+    """The plan's steps (source and data), driven by body literal number `driver`."""
+    g = _Gen(clause, text)
     first = clause.body[driver]
-    g.loop("D", list(first.args))
+    g.loop("D", list(first.args), ("D",))
     rest = [lit for i, lit in enumerate(clause.body) if i != driver]
     steps = _order(rest, g.bound, big)
     pending: list[str] = []
+    data: list[tuple[int, tuple[int, ...], bool]] = []
     for lit in steps:
         if all(a in g.bound for a in lit.args):
             pending.append(f"{g.ground_key(lit)} {'not in' if lit.naf else 'in'} {g.rel(lit)}")
+            data.append((len(g.slots) - 1, tuple(g.num[a] for a in lit.args), lit.naf))
             continue
         if pending:
-            g.test(pending)
-            pending = []
+            g.test(pending, data)
+            pending, data = [], []
         positions = tuple(i for i, a in enumerate(lit.args) if a in g.bound)
         free = [a for a in lit.args if a not in g.bound]
         if positions:
             bound_key = key_expr([g.var[lit.args[i]] for i in positions])
-            g.loop(f"{g.index(lit, positions)}.get({bound_key}, ())", free)
+            name = g.index(lit, positions)
+            g.loop(f"{name}.get({bound_key}, ())", free,
+                   ("index", len(g.slots) - 1, tuple(g.num[lit.args[i]] for i in positions)))
         elif lit.name == clause.head.name:  # the plan adds to this relation: scan a copy
-            g.loop(f"list({g.rel(lit)})", free)
+            g.loop(f"list({g.rel(lit)})", free, ("rel", len(g.slots) - 1, True))
         else:
-            g.loop(g.rel(lit), free)
+            g.loop(g.rel(lit), free, ("rel", len(g.slots) - 1, False))
     if pending:
-        g.test(pending)
+        g.test(pending, data)
     head = g.ground_key(clause.head)
-    values = key_expr([g.var[v] for v in clause.variables]) if len(clause.variables) != 1 \
-        else f"({g.var[clause.variables[0]]},)"
-    if set(clause.variables) <= set(clause.head.args):
-        values = "ci"  # the head's values give the derivation: no tuple per atom
-    else:
-        values = f"(ci, {values})"
+    variables = g.variables
+    values = key_expr([g.var[v] for v in variables]) if len(variables) != 1 \
+        else f"({g.var[variables[0]]},)"
+    keep = not set(variables) <= set(clause.head.args)
+    # when the head holds every variable, its values give the derivation: no tuple per atom
+    values = f"(ci, {values})" if keep else "ci"
     g.emit(f"k = {head}")
     g.emit("if k not in H:")
     g.emit(f"    H[k] = {values}")
     g.emit("    new.append(k)")
-    src = "\n".join([
+    g.ops.append(("emit", tuple(g.num[a] for a in clause.head.args), keep))
+    return g
+
+
+def _source(g: _Gen) -> str:
+    return "\n".join([
         "def plan(R, I, D, ci):",
-        f"    H = R[{clause.head.name!r}]",
+        f"    H = R[{g.clause.head.name!r}]",
         "    new = []",
         *g.preamble,
         *g.lines,
         "    return new",
     ])
+
+
+def compile_plan(clause: Clause, index: int, driver: int, big: Collection[str] = ()) -> Plan:
+    """Compile the clause's join, driven by body literal number `driver` (a positive one)."""
+    g = _generate(clause, driver, big)
+    src = _source(g)
     scope: dict[str, object] = {"EMPTY": {}}
-    exec(compile(src, f"<plan {clause.rule_id} #{index}/{driver}>", "exec"), scope)
+    # our own generated source, from the lowered program only
+    exec(compile(src, f"<plan {clause.rule_id} #{index}/{driver}>", "exec"), scope)  # noqa: S102
     return Plan(scope["plan"], tuple(g.indexes), src)  # type: ignore[arg-type]
+
+
+def interpret_plan(clause: Clause, index: int, driver: int, big: Collection[str] = ()) -> Plan:
+    """The same join as `compile_plan`, run by an interpreter of its steps: slower per atom,
+    but ready at once (Python's compiler takes ~0.1 ms a plan, more than a small scene needs).
+    Same loops in the same order: the same atoms with the same derivations."""
+    g = _generate(clause, driver, big, text=False)
+    return Plan(_interpreted(g), tuple(g.indexes), "")
+
+
+def _getter(numbers: tuple[int, ...]) -> Callable[[list], object]:
+    """The dict key of the values of `numbers` in an environment (as `key_expr`)."""
+    if not numbers:
+        return lambda env: ()
+    return itemgetter(*numbers)  # one number: the value itself; several: a tuple
+
+
+def _interpreted(g: _Gen) -> ClauseFn:
+    step: Callable[[list, list], None] = _emit_step(*g.ops[-1][1:])
+    for op in reversed(g.ops[:-1]):
+        step = _loop_step(op, step) if op[0] == "loop" else _test_step(op, step)
+    head, slots, n = g.clause.head.name, tuple(g.slots), len(g.variables)
+
+    def plan(R: dict, I: Callable, D: object, ci: int) -> list:
+        S = [D, R[head], [], ci]
+        S += [R.get(p, EMPTY) if kind == "rel" else I(p, pos) for kind, p, pos in slots]
+        step([None] * n, S)
+        return S[2]
+
+    return plan
+
+
+EMPTY: dict = {}
+
+
+def _emit_step(head: tuple[int, ...], keep: bool) -> Callable[[list, list], None]:
+    key = _getter(head)
+
+    def emit(env: list, S: list) -> None:
+        k = key(env)
+        H = S[1]
+        if k not in H:
+            H[k] = (S[3], tuple(env)) if keep else S[3]
+            S[2].append(k)
+
+    return emit
+
+
+def _test_step(op: _Op, inner: Callable[[list, list], None]) -> Callable[[list, list], None]:
+    conds = tuple((4 + slot, _getter(nums), naf) for slot, nums, naf in op[1])
+
+    def test(env: list, S: list) -> None:
+        for slot, key, naf in conds:
+            if (key(env) in S[slot]) is naf:
+                return
+        inner(env, S)
+
+    return test
+
+
+def _loop_step(op: _Op, inner: Callable[[list, list], None]) -> Callable[[list, list], None]:
+    _, src, numbers, checks = op
+    kind = src[0]
+    slot = 4 + src[1] if kind != "D" else 0
+    key = _getter(src[2]) if kind == "index" else None
+    copy = kind == "rel" and src[2]
+    single = len(numbers) == 1 and not checks
+    binds = tuple((k, v) for k, v in enumerate(numbers) if v >= 0)
+
+    def loop(env: list, S: list) -> None:
+        items = S[slot]
+        if key is not None:
+            items = items.get(key(env), ())
+        elif copy:
+            items = list(items)
+        if single:
+            v = numbers[0]
+            for x in items:
+                env[v] = x
+                inner(env, S)
+            return
+        for x in items:
+            if len(numbers) == 1:
+                x = (x,)
+            for k, v in binds:
+                env[v] = x[k]
+            if all(x[k] == env[v] for k, v in checks):
+                inner(env, S)
+
+    return loop
