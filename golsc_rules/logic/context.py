@@ -11,13 +11,14 @@ from golsc_rules.ir.program import Program, lower
 from golsc_rules.ir.rules import Rule
 from golsc_rules.logic.fol import FolEncoding
 from golsc_rules.logic.ground import Grounding
-from golsc_rules.logic.solver import DEFAULT_BOUND, DEFAULT_TIMEOUT
+from golsc_rules.logic.solver import DEFAULT_BOUND, DEFAULT_TIMEOUT, limit
 
 
 @dataclass(frozen=True)
 class Options:
     timeout: float = DEFAULT_TIMEOUT  # [s] per solver call
     bound: int = DEFAULT_BOUND        # entities in the finite-domain encoding
+    rlimit: int = 0                   # Z3 resource limit per check (0: none)
 
 
 class Context:
@@ -39,8 +40,10 @@ class Context:
 
     @cached_property
     def ground(self) -> Grounding:
-        return Grounding(self.vocab, self.program, k=self.options.bound,
-                         timeout=self.options.timeout).build()
+        g = Grounding(self.vocab, self.program, k=self.options.bound,
+                      timeout=self.options.timeout).build()
+        limit(g.solver, self.options.timeout, self.options.rlimit)
+        return g
 
     def span(self, rule_id: str) -> Span | None:
         rule = self.corpus.rule(rule_id)

@@ -38,13 +38,21 @@ class Answer:
         return self.reason if self.result == "unknown" else ""
 
 
-def new_solver(timeout: float, quantified: bool = False) -> z3.Solver:
-    """A solver with a timeout [s] on each check; MBQI for the uninterpreted-sort encoding."""
+def new_solver(timeout: float, quantified: bool = False, rlimit: int = 0) -> z3.Solver:
+    """A solver with a timeout [s] on each check (and a resource limit when rlimit > 0, for
+    answers that do not depend on the machine's speed); MBQI for the uninterpreted sort."""
     s = z3.Solver()
-    s.set("timeout", max(1, int(timeout * 1000)))
+    limit(s, timeout, rlimit)
     if quantified:
         s.set("smt.mbqi", True)
     return s
+
+
+def limit(solver: z3.Solver, timeout: float, rlimit: int = 0) -> None:
+    """Set the per-check timeout [s] and, when positive, Z3's resource limit."""
+    solver.set("timeout", max(1, int(timeout * 1000)))
+    if rlimit > 0:
+        solver.set("rlimit", rlimit)
 
 
 def check(solver: z3.Solver, assumptions: Sequence[z3.BoolRef] = ()) -> Answer:
@@ -79,3 +87,47 @@ def minimize_core(solver: z3.Solver, core: list[z3.BoolRef],
         else:
             i += 1
     return kept, seconds
+
+
+_FRESH = [0]
+
+
+def assume(solver: z3.Solver, formula: z3.BoolRef) -> z3.BoolRef:
+    """A fresh literal implying the formula, to ask for the formula as an assumption."""
+    _FRESH[0] += 1
+    lit = z3.Bool(f"q!{_FRESH[0]}")
+    solver.add(z3.Implies(lit, formula))
+    return lit
+
+
+def cover(solver: z3.Solver, goals: dict[str, z3.BoolRef], fixed: Sequence[z3.BoolRef] = ()
+          ) -> tuple[dict[str, Answer], dict[str, Answer], dict[str, Answer]]:
+    """Decide which goals some model satisfies, asking for any undecided goal at once.
+
+    Returns (met, never, unknown): the goals a model satisfies (with the sat answer), those no
+    model satisfies (with the final unsat answer) and those left unknown. A conflict-free or
+    redundancy-free corpus costs one check."""
+    undecided = dict(goals)
+    met: dict[str, Answer] = {}
+    while undecided:
+        ans = check(solver, [*fixed, assume(solver, z3.Or(list(undecided.values())))])
+        if ans.result == "unsat":
+            return met, {k: ans for k in undecided}, {}
+        if ans.result == "unknown":
+            never, unknown = _one_by_one(solver, undecided, fixed, met)
+            return met, never, unknown
+        model = solver.model()
+        for k in [k for k, f in undecided.items() if z3.is_true(model.eval(f, True))]:
+            met[k] = ans
+            del undecided[k]
+    return met, {}, {}
+
+
+def _one_by_one(solver: z3.Solver, goals: dict[str, z3.BoolRef], fixed: Sequence[z3.BoolRef],
+                met: dict[str, Answer]) -> tuple[dict[str, Answer], dict[str, Answer]]:
+    never: dict[str, Answer] = {}
+    unknown: dict[str, Answer] = {}
+    for k, f in goals.items():
+        ans = check(solver, [*fixed, assume(solver, f)])
+        {"sat": met, "unsat": never}.get(ans.result, unknown)[k] = ans
+    return never, unknown

@@ -1,0 +1,294 @@
+"""Z502 conflicts: two rules whose conclusions exclude each other (a declared `exclusive` over
+conclusions, or the built-in must A / must not A and may A / must not A) and that one valid
+scene triggers together, decided with the closure's reading (bounded grounding with Clark
+completion and exceptions), each conflict shown by a minimal witness scene."""
+
+from __future__ import annotations
+
+import itertools
+import re
+import time
+from dataclasses import dataclass
+
+import z3
+
+from golsc_rules.ir.vocabulary import Pattern, Vocabulary
+from golsc_rules.logic.context import Context
+from golsc_rules.logic.ground import Grounding, Key, all_of, any_of
+from golsc_rules.logic.report import CODES, CheckResult, Finding, Witness, timeout_finding
+from golsc_rules.logic.solver import Answer, assume, check, cover
+from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, \
+    empty_sorts, pattern_text
+from golsc_rules.logic.verdict import SZS, Verdict
+
+
+@dataclass(frozen=True)
+class Pair:
+    """Rule `left` concludes the constraint's left pattern, rule `right` its right one."""
+
+    constraint: Constraint
+    left: str
+    right: str
+
+    @property
+    def name(self) -> str:
+        return f"{self.left} / {self.right}: {self.constraint}"
+
+
+def conflicts(ctx: Context) -> CheckResult:
+    """Every candidate pair, decided on scenes of up to k entities."""
+    start = time.perf_counter()
+    g = ctx.ground
+    pairs = candidate_pairs(ctx)
+    goals = _Goals(g)
+    by_name = {p.name: p for p in pairs}
+    formulas = {p.name: goals.pair(p) for p in pairs}
+    met, _never, unknown = cover(g.solver, formulas)
+    findings = [_finding(ctx, goals, by_name[n], formulas[n]) for n in sorted(met)]
+    unknowns = [timeout_finding("conflicts", f"rules {by_name[n].left} and {by_name[n].right}",
+                                ans.satisfiability(ctx.options.bound),
+                                (by_name[n].left, by_name[n].right),
+                                ctx.spans((by_name[n].left, by_name[n].right)))
+                for n, ans in sorted(unknown.items())]
+    return CheckResult("conflicts", len(pairs), tuple(findings), tuple(unknowns),
+                       time.perf_counter() - start, _encoding(ctx),
+                       (f"{len(pairs)} pairs of rules with exclusive conclusions; "
+                        f"{len(pairs) - len(met) - len(unknown)} never fire together in a "
+                        f"scene of up to {ctx.options.bound} entities",))
+
+
+def _encoding(ctx: Context) -> str:
+    return (f"ground over {ctx.options.bound} entities, Clark completion of the derived "
+            "predicates (the closure's stratified reading)")
+
+
+# ---- candidate pairs ------------------------------------------------------------------------
+def candidate_pairs(ctx: Context) -> list[Pair]:
+    """Pairs of rules whose head patterns can meet a conclusion constraint with sorts that can
+    share an entity (a pair and its mirror under a symmetric constraint are one pair)."""
+    heads = _heads(ctx)
+    out: dict[tuple[str, str, str], Pair] = {}
+    for c in conclusion_exclusions(ctx.vocab, derived_heads(ctx.program)):
+        symmetric = _symmetric(c)
+        for (r1, a1), (r2, a2) in itertools.product(heads.get(c.left_name, []),
+                                                    heads.get(c.right_name, [])):
+            if symmetric and r1 > r2:
+                continue
+            if r1 == r2 and not symmetric and c.builtin:
+                continue
+            if _sorts_meet(ctx.vocab, c, a1, a2):
+                out.setdefault((str(c), r1, r2), Pair(c, r1, r2))
+    return [out[k] for k in sorted(out)]
+
+
+def _heads(ctx: Context) -> dict[str, list[tuple[str, tuple[str | None, ...]]]]:
+    """Conclusion predicate -> (rule id, sort of each head argument), once per rule."""
+    out: dict[str, list[tuple[str, tuple[str | None, ...]]]] = {}
+    for r in ctx.rules:
+        sorts = dict(r.sorts)
+        for h in r.logic.heads:
+            entry = (r.id, tuple(sorts.get(a) for a in h.atom.args))
+            if entry not in out.setdefault(h.name, []):
+                out[h.name].append(entry)
+    return out
+
+
+def _symmetric(c: Constraint) -> bool:
+    """The constraint reads the same with its sides swapped (must Yield(x,y), must Yield(y,x))."""
+    return c.left_name == c.right_name
+
+
+def _sorts_meet(vocab: Vocabulary, c: Constraint, a1: tuple[str | None, ...],
+                a2: tuple[str | None, ...]) -> bool:
+    wanted: dict[str, list[str]] = {}
+    for pattern, sorts in ((c.left, a1), (c.right, a2)):
+        for var, sort in zip(pattern.args, sorts):
+            if sort is not None:
+                wanted.setdefault(var, []).append(sort)
+    inhabited = [s for s in vocab.sorts if s not in empty_sorts(vocab)]
+    return all(any(all(vocab.is_subsort(s, w) for w in ws) for s in inhabited)
+               for ws in wanted.values())
+
+
+# ---- goals on the grounding -----------------------------------------------------------------
+class _Goals:
+    """Formulas over the grounding: a rule derives an atom; a pair fires together."""
+
+    def __init__(self, g: Grounding) -> None:
+        self.g = g
+        self._fire: dict[tuple[str, Key], z3.BoolRef | None] = {}
+
+    def fire(self, rule_id: str, key: Key) -> z3.BoolRef | None:
+        if (rule_id, key) not in self._fire:
+            bodies = self.g.fires.get((rule_id, key), [])
+            self._fire[(rule_id, key)] = any_of(bodies) if bodies else None
+        return self._fire[(rule_id, key)]
+
+    def bindings(self, c: Constraint) -> list[tuple[Key, Key]]:
+        names = list(dict.fromkeys(c.left.args + c.right.args))
+        out = []
+        for values in itertools.product(range(self.g.k), repeat=len(names)):
+            env = dict(zip(names, values))
+            out.append((_key(c.left, env), _key(c.right, env)))
+        return out
+
+    def pair(self, p: Pair) -> z3.BoolRef:
+        cases = []
+        for lk, rk in self.bindings(p.constraint):
+            a, b = self.fire(p.left, lk), self.fire(p.right, rk)
+            if a is not None and b is not None:
+                cases.append(all_of([a, b]))
+        return any_of(cases)
+
+    def fired_atoms(self, p: Pair, model: z3.ModelRef) -> tuple[Key, Key] | None:
+        for lk, rk in self.bindings(p.constraint):
+            a, b = self.fire(p.left, lk), self.fire(p.right, rk)
+            if a is not None and b is not None and z3.is_true(model.eval(all_of([a, b]), True)):
+                return lk, rk
+        return None
+
+
+def _key(p: Pattern, env: dict[str, int]) -> Key:
+    name = p.pred if p.modality is None else p.modality.prefix + p.pred
+    return name, tuple(env[a] for a in p.args)
+
+
+# ---- witnesses ------------------------------------------------------------------------------
+def _finding(ctx: Context, goals: _Goals, p: Pair, goal: z3.BoolRef) -> Finding:
+    g = ctx.ground
+    lit = assume(g.solver, goal)
+    witness, model, seconds = minimal_witness(g, lit)
+    verdict = Verdict(SZS.SATISFIABLE, ctx.options.bound, seconds,
+                      "a witness scene triggers both rules")
+    rules = (p.left,) if p.left == p.right else (p.left, p.right)
+    if model is None or witness is None:
+        return timeout_finding("conflicts", f"the witness of rules {p.left} and {p.right}",
+                               Verdict(SZS.TIMEOUT, ctx.options.bound, seconds), rules,
+                               ctx.spans(rules))
+    names = dict(witness.entities)
+    index = _names(g, model)
+    atoms = goals.fired_atoms(p, model)
+    la, ra = (_atom_text(k, index) for k in atoms) if atoms else ("?", "?")
+    who = f"rule {p.left} concludes {la} and itself concludes {ra}" if p.left == p.right \
+        else f"rule {p.left} concludes {la} and rule {p.right} concludes {ra}"
+    del names
+    return Finding(
+        "conflicts", CODES["conflicts"],
+        f"rules {p.left} and {p.right} conflict: in the witness scene {who}, which "
+        f"`{p.constraint}` forbids", verdict, rules, ctx.spans(rules), witness,
+        detail=(("constraint", str(p.constraint)), ("atoms", [la, ra])),
+        help=f"give the lower-priority rule an exception (`unless ...`) naming the condition of "
+             f"the other, or narrow its conditions; replay: save the witness as scene.json and "
+             f"run `golsc-rules closure --facts scene.json`")
+
+
+def minimal_witness(g: Grounding, goal: z3.BoolRef
+                    ) -> tuple[Witness | None, z3.ModelRef | None, float]:
+    """A scene satisfying the goal: fewest entities first, then the most general sorts, then
+    a subset-minimal set of facts (every other fact absent, so the closure replays it)."""
+    spent = 0.0
+    size = None
+    for m in range(1, g.k + 1):
+        bound = g.at_most(m)
+        ans = check(g.solver, [goal, *([bound] if bound is not None else [])])
+        spent += ans.seconds
+        if ans.result == "sat":
+            size = m
+            break
+        if ans.result == "unknown":
+            return None, None, spent
+    if size is None:
+        return None, None, spent
+    base = [goal, *([b] if (b := g.at_most(size)) is not None else [])]
+    sorts, extra = _general_sorts(g, base, size)
+    spent += extra
+    fixed = base + [g.sort_is(e, i) for e, i in enumerate(sorts)]
+    facts, model, extra = _minimal_facts(g, fixed)
+    spent += extra
+    if model is None:
+        return None, None, spent
+    index = _names(g, model)
+    ents = tuple((index[e], g.sorts[i]) for e, i in enumerate(sorts))
+    return Witness(ents, tuple(_atom_text(k, index) for k in facts)), model, spent
+
+
+def _general_sorts(g: Grounding, base: list[z3.BoolRef], size: int) -> tuple[list[int], float]:
+    """Each entity's sort, tried from the most general down, keeping the first that works."""
+    spent = 0.0
+    model = g.solver.model()
+    own = [_own_sort(g, model, e) for e in range(size)]
+    for e in range(size):
+        for s in _from_general(g, g.sorts[own[e]]):
+            if s == own[e]:
+                break
+            trial = [*base, *(g.sort_is(i, own[i] if i != e else s) for i in range(size))]
+            ans = check(g.solver, trial)
+            spent += ans.seconds
+            if ans.result == "sat":
+                own[e] = s
+                break
+    return own, spent
+
+
+def _own_sort(g: Grounding, model: z3.ModelRef, e: int) -> int:
+    return next(i for i in range(len(g.sorts)) if z3.is_true(model.eval(g.sort_is(e, i), True)))
+
+
+def _from_general(g: Grounding, sort: str) -> list[int]:
+    chain = list(reversed(g.vocab.ancestors(sort)))  # the root first
+    if sort not in chain:
+        chain.append(sort)
+    return [g.sorts.index(s) for s in chain if s in g.sorts]
+
+
+def _minimal_facts(g: Grounding, fixed: list[z3.BoolRef]
+                   ) -> tuple[list[Key], z3.ModelRef | None, float]:
+    ans = check(g.solver, fixed)
+    spent = ans.seconds
+    if ans.result != "sat":
+        return [], None, spent
+    model = g.solver.model()
+    facts = [k for k, v in sorted(g.edb.items()) if z3.is_true(model.eval(v, True))]
+    i = 0
+    while i < len(facts):
+        trial = facts[:i] + facts[i + 1:]
+        ans = check(g.solver, [*fixed, *_exactly(g, trial)])
+        spent += ans.seconds
+        if ans.result == "sat":
+            facts = trial
+        else:
+            i += 1
+    ans = check(g.solver, [*fixed, *_exactly(g, facts)])
+    spent += ans.seconds
+    return facts, (g.solver.model() if ans.result == "sat" else None), spent
+
+
+def _exactly(g: Grounding, facts: list[Key]) -> list[z3.BoolRef]:
+    """Assumptions: these scene facts hold and no other does (the closure's closed world)."""
+    chosen = set(facts)
+    return [v if k in chosen else z3.Not(v) for k, v in g.edb.items()]
+
+
+def _names(g: Grounding, model: z3.ModelRef) -> dict[int, str]:
+    """Entity index -> a readable name from its sort (v1, p1, sb1, ...)."""
+    out: dict[int, str] = {}
+    counts: dict[str, int] = {}
+    for e in range(g.k):
+        if not z3.is_true(model.eval(g.act[e], True)):
+            continue
+        sort = g.sorts[_own_sort(g, model, e)]
+        prefix = "".join(w[0] for w in re.split(r"_+", sort) if w) or "e"
+        counts[prefix] = counts.get(prefix, 0) + 1
+        out[e] = f"{prefix}{counts[prefix]}"
+    return out
+
+
+def _atom_text(key: Key, names: dict[int, str]) -> str:
+    return f"{key[0]}({', '.join(names.get(a, f'e{a}') for a in key[1])})"
+
+
+def unknown_answer(seconds: float) -> Answer:
+    return Answer("unknown", seconds, "timeout")
+
+
+del pattern_text
