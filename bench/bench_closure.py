@@ -1,8 +1,8 @@
 """Benchmark: the closure Cn(scene + rules) per scene, our engine against clingo, in one run.
 
 Run: python bench/bench_closure.py [--quick] [--repeat N]. For the bundled corpus and for a
-generated 152-rule workload (`closure.generate`, chains 5 deep), at N = 5, 20, 100, 500, 2000
-entities and dense variants, it times, interleaved in the same process:
+generated 152-rule workload (`closure.generate`, chains 5 deep, and 3 deep in the full run), at
+N = 5, 20, 100, 500, 2000 entities and dense variants, it times, interleaved in one process:
 
 - ours, warm: `engine.closure(scene).atoms()` with the program compiled (and its join plans
   built) once beforehand;
@@ -91,17 +91,18 @@ def corpus_workload() -> Workload:
         return random_scene(corpus.vocabulary, engine.program, rng, n,
                             facts_per_entity=4.0 if dense else 2.0, plant=0.8 if dense else 0.6)
 
-    return Workload("corpus (188 rules)", corpus.rules, corpus.vocabulary, scene)
+    return Workload(f"corpus ({len(corpus.rules)} rules)", corpus.rules, corpus.vocabulary,
+                    scene)
 
 
-def generated_workload() -> Workload:
+def generated_workload(depth: int = 5) -> Workload:
     vocab = workload_vocabulary()
 
     def scene(engine: Engine, rng: random.Random, n: int, dense: bool) -> Scene:
         return workload_scene(vocab, rng, n, dense)
 
-    return Workload("generated (152 rules, depth 5)", workload_rules(vocab, seed=0, depth=5),
-                    vocab, scene)
+    return Workload(f"generated (152 rules, depth {depth})",
+                    workload_rules(vocab, seed=0, depth=depth), vocab, scene)
 
 
 # ---- the two contenders ----------------------------------------------------------------------
@@ -230,7 +231,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     repeat = args.repeat or (3 if args.quick else 7)
     sizes = QUICK_SIZES if args.quick else FULL_SIZES
     start = header(repeat)
-    rows = run(sizes, repeat, [corpus_workload(), generated_workload()])
+    workloads = [corpus_workload(), generated_workload(5)]
+    if not args.quick:
+        workloads.append(generated_workload(3))
+    rows = run(sizes, repeat, workloads)
     print(f"{start}\n\n{table(rows)}\n")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     if not all(r.same for r in rows):
