@@ -1,14 +1,17 @@
 """The closure engine: compiled semi-naive forward chaining over the lowered program.
 
 `compile_program(corpus_or_rules)` lowers the rules once (`golsc_rules.ir.program`) and keeps a
-cache of compiled join plans (`closure.plan`); `Engine.closure(scene)` computes Cn(scene + rules),
+cache of join plans (`closure.plan`: a plan's first run interprets its steps, the second compiles
+it to Python code); `Engine.closure(scene)` computes Cn(scene + rules),
 the perfect model of the stratified program, component by component in a topological order of
 the dependency graph: a non-recursive component takes one pass over its clauses, a recursive one
 iterates semi-naively (each round joins only from the atoms the previous round added). Negation
 as failure reads exception auxiliaries of lower, completed components. Every derived atom keeps
-the first derivation found: its clause and the values of the clause variables, from which
+the first derivation found: its clause and the values of the clause variables (the clause alone
+when the head holds them all), from which
 `Closure.derivation` rebuilds the rule id, the ground premises and the exceptions checked absent.
 Output is sorted; derivations depend only on the program and on the order of the scene's facts.
+Measured against clingo in bench/bench_closure.py (docs/benchmarks.md).
 """
 
 from __future__ import annotations
@@ -219,18 +222,20 @@ class Engine:
         self.vocab = vocab
         self._big = frozenset(vocab.sort_predicate(s) for s in vocab.sorts) if vocab else ()
         self._plans: dict[tuple[int, int], Plan] = {}
-        self._arity = _arities(program)
-        self._components = _components(program)
-        self._positive = [tuple(i for i, b in enumerate(c.body) if not b.naf)
-                          for c in program.clauses]
-        self._needs = [tuple(dict.fromkeys(c.body[i].name for i in pos))
-                       for c, pos in zip(program.clauses, self._positive)]
-        self._inputs = frozenset(program.inputs())
-        self._naf = frozenset(b.name for c in program.clauses for b in c.body if b.naf)
+        clauses = program.clauses
+        self._head = [c.head.name for c in clauses]
+        names = [tuple(b.name for b in c.body) for c in clauses]  # `Lit.name` is computed
+        self._arity = _arities(program, self._head, names)
+        self._components = _components(program, self._head, names)
+        self._positive = [tuple(i for i, b in enumerate(c.body) if not b.naf) for c in clauses]
+        self._needs = [tuple(dict.fromkeys(ns[i] for i in pos))
+                       for ns, pos in zip(names, self._positive)]
+        self._inputs = frozenset(n for c, ns in zip(clauses, names)
+                                 for b, n in zip(c.body, ns) if b.kind is not Kind.DERIVED)
+        self._naf = frozenset(n for c, ns in zip(clauses, names)
+                              for b, n in zip(c.body, ns) if b.naf)
         self._derived = frozenset(program.derived)
-        self._head = [c.head.name for c in program.clauses]
-        self._drivers = [tuple((i, c.body[i].name) for i in pos)
-                         for c, pos in zip(program.clauses, self._positive)]
+        self._drivers = [tuple((i, ns[i]) for i in pos) for ns, pos in zip(names, self._positive)]
         self._fns: dict[tuple[int, int], ClauseFn] = {}  # compiled plans
         self._once: dict[tuple[int, int], ClauseFn] = {}  # interpreted, run once so far
         self._sorted_preds = {hidden: tuple(sorted(p for p in program.derived
@@ -414,25 +419,28 @@ class Engine:
         return any(p in self._naf for p in fresh)
 
 
-def _arities(program: Program) -> dict[str, int]:
+def _arities(program: Program, head: list[str], names: list[tuple[str, ...]]
+              ) -> dict[str, int]:
     out: dict[str, int] = {}
-    for c in program.clauses:
-        for lit in (c.head, *c.body):
-            out.setdefault(lit.name, len(lit.args))
+    for c, h, ns in zip(program.clauses, head, names):
+        out.setdefault(h, len(c.head.args))
+        for lit, n in zip(c.body, ns):
+            out.setdefault(n, len(lit.args))
     return out
 
 
-def _components(program: Program) -> tuple[_Component, ...]:
+def _components(program: Program, head: list[str], names: list[tuple[str, ...]]
+                ) -> tuple[_Component, ...]:
     heads: dict[str, list[int]] = {}
-    for i, c in enumerate(program.clauses):
-        heads.setdefault(c.head.name, []).append(i)
+    for i, h in enumerate(head):
+        heads.setdefault(h, []).append(i)
     out = []
     for preds in program.components:
         members = set(preds)
         exits, recs = [], []
         for ci in sorted(i for p in preds for i in heads.get(p, [])):
-            body = program.clauses[ci].body
-            inside = tuple(j for j, b in enumerate(body) if not b.naf and b.name in members)
+            body, ns = program.clauses[ci].body, names[ci]
+            inside = tuple(j for j, b in enumerate(body) if not b.naf and ns[j] in members)
             if inside:
                 recs.append((ci, inside))
             else:
