@@ -1,6 +1,6 @@
-"""The corpus checks on the uninterpreted-sort encoding (consistency, redundancy, vacuity,
-equivalence), with bounded grounding where a derived premise or an exception needs the
-closure's reading of the program (vacuity)."""
+"""The corpus checks: consistency (classical, one entity of each sort), redundancy and vacuity
+(bounded grounding with completion, the closure's reading), equivalence of a rule's English and
+FOL forms (uninterpreted sort, MBQI), and `run_checks`, which runs them with conflicts."""
 
 from __future__ import annotations
 
@@ -12,14 +12,17 @@ import z3
 
 from golsc_rules.errors import GolscError
 from golsc_rules.ir.build import build_rule_logic
-from golsc_rules.ir.program import Clause, Kind, Program, lower
+from golsc_rules.ir.corpus import Corpus
+from golsc_rules.ir.program import Clause, Kind, lower
 from golsc_rules.ir.rules import Rule
-from golsc_rules.logic.context import Context
+from golsc_rules.logic.classical import Classical
+from golsc_rules.logic.conflicts import conflicts
+from golsc_rules.logic.context import Context, Options
 from golsc_rules.logic.fol import FolEncoding
-from golsc_rules.logic.ground import any_of
-from golsc_rules.logic.report import CODES, CheckResult, Finding, timeout_finding
-from golsc_rules.logic.solver import Answer, check, minimize_core, new_solver
-from golsc_rules.logic.theory import derived_heads
+from golsc_rules.logic.ground import Grounding, all_of, any_of
+from golsc_rules.logic.report import CHECKS, CODES, CheckResult, Finding, Report, \
+    timeout_finding
+from golsc_rules.logic.solver import Answer, assume, check, cover, minimize_core, new_solver
 from golsc_rules.logic.verdict import SZS, Verdict
 from golsc_rules.syntax.english import parse_english_rule
 
@@ -28,127 +31,115 @@ UNBOUNDED = "uninterpreted sort, MBQI (unbounded)"
 
 # ---- consistency --------------------------------------------------------------------------------
 def consistency(ctx: Context) -> CheckResult:
-    """Rules (read classically) + sort axioms + exclusions, with every sort inhabited."""
+    """Rules read classically + scene axioms + conclusion constraints, over one entity of each
+    inhabited sort: satisfiable, or a minimal unsat core of rules and constraints."""
     start = time.perf_counter()
-    enc = ctx.fol
-    s = new_solver(ctx.options.timeout, quantified=True)
-    s.add(enc.axioms())
-    s.add(enc.sort_witnesses())
-    labels: dict[str, tuple[str, object]] = {}
-    lits = []
-    for r in ctx.rules:
-        lit = z3.Bool(f"rule:{r.id}")
-        s.add(z3.Implies(lit, enc.rule(r.id)))
-        labels[str(lit)] = ("rule", r.id)
-        lits.append(lit)
-    for i, (c, formula) in enumerate(enc.constraints(derived_heads(ctx.program))):
-        lit = z3.Bool(f"constraint:{i}")
-        s.add(z3.Implies(lit, formula))
-        labels[str(lit)] = ("constraint", c)
-        lits.append(lit)
-    ans = check(s, lits)
+    enc = Classical(ctx.vocab, ctx.program, ctx.options.timeout, ctx.options.rlimit).build()
+    labels = {str(lit): ("rule", rid) for rid, lit in enc.rule_lit.items()}
+    labels.update({k: ("constraint", c) for k, (c, _) in enc.constraint_lit.items()})
+    lits = [*enc.rule_lit.values(), *(lit for _, lit in enc.constraint_lit.values())]
+    ans = check(enc.solver, lits)
     findings, unknown = [], []
     if ans.result == "unsat":
-        core, extra = minimize_core(s, list(s.unsat_core()))
-        rules = tuple(str(labels[str(c)][1]) for c in core if labels[str(c)][0] == "rule")
-        constraints = [labels[str(c)][1] for c in core if labels[str(c)][0] == "constraint"]
-        verdict = Verdict(SZS.UNSATISFIABLE, None, ans.seconds + extra,
-                          "minimal unsatisfiable core")
-        spans = ctx.spans(rules) + tuple(getattr(c, "span", None) for c in constraints)
-        with_ = f" with {', '.join(map(str, constraints))}" if constraints else ""
+        core, extra = minimize_core(enc.solver, list(enc.solver.unsat_core()))
+        kinds = [labels[str(c)] for c in core]
+        rules = tuple(sorted(str(v) for k, v in kinds if k == "rule"))
+        constraints = [v for k, v in kinds if k == "constraint"]
+        verdict = Verdict(SZS.UNSATISFIABLE, enc.k, ans.seconds + extra,
+                          "minimal unsatisfiable core, one entity of each sort")
+        with_ = f" with `{'`, `'.join(map(str, constraints))}`" if constraints else ""
         findings.append(Finding(
             "consistency", CODES["consistency"],
-            f"the rules {', '.join(rules)} cannot all hold{with_}: in every world with a road "
-            "user of each sort they conclude duties that exclude each other", verdict, rules,
-            spans, detail=(("core", list(rules)), ("constraints", [str(c) for c in constraints])),
+            f"the rules {_list(rules)} cannot all hold{with_}: with a road user of each sort "
+            "they conclude duties that exclude each other", verdict, rules, ctx.spans(rules),
+            detail=(("core", list(rules)), ("constraints", [str(c) for c in constraints])),
             help="add an exception to one of these rules, or narrow its conditions"))
     elif ans.result == "unknown":
         unknown.append(timeout_finding("consistency", "the whole corpus",
-                                       ans.satisfiability(None), (), ()))
+                                       ans.satisfiability(enc.k), (), ()))
     return CheckResult("consistency", 1, tuple(findings), tuple(unknown),
-                       time.perf_counter() - start, UNBOUNDED)
+                       time.perf_counter() - start,
+                       f"classical reading over {enc.k} entities, one of each sort")
 
 
 # ---- redundancy ---------------------------------------------------------------------------------
 def redundancy(ctx: Context) -> CheckResult:
-    """Is a rule entailed by the others (classically, from the scene axioms only)?
-
-    Classical entailment from the other rules implies that removing the rule changes no
-    closure: the perfect model without it already satisfies it (docs/semantics.md)."""
+    """Is every conclusion a rule draws, in every scene of up to k entities, also drawn by
+    another rule? Then removing the rule changes no closure (the completion of the program
+    without it has the same unique model)."""
     start = time.perf_counter()
-    enc = ctx.fol
-    s = new_solver(ctx.options.timeout, quantified=True)
-    s.add(enc.axioms())
-    active = {r.id: z3.Bool(f"rule:{r.id}") for r in ctx.rules}
-    for r in ctx.rules:
-        s.add(z3.Implies(active[r.id], enc.rule(r.id)))
-    graph = _Dependencies(ctx.program)
-    findings, unknown = [], []
-    for r in ctx.rules:
-        negated = z3.Bool(f"not:{r.id}")
-        consts = {v: enc.const(f"sk_{_safe(r.id)}_{v}") for v in _rule_vars(enc, r.id)}
-        s.add(z3.Implies(negated, enc.violated(r.id, consts)))
-        others = [active[o] for o in graph.relevant(r.id) if o != r.id]
-        ans = check(s, [negated, *others])
-        verdict = ans.validity(None)
-        if ans.result == "unsat":
-            core = [c for c in s.unsat_core() if str(c) != str(negated)]
-            core, extra = minimize_core(s, core, [negated])
-            by = tuple(str(c).removeprefix("rule:") for c in core)
-            verdict = dataclasses.replace(verdict, seconds=verdict.seconds + extra)
-            findings.append(Finding(
-                "redundancy", CODES["redundancy"],
-                f"rule {r.id} is redundant: {_list(by) or 'the vocabulary axioms'} already "
-                "conclude everything it concludes, in every scene", verdict, (r.id, *by),
-                ctx.spans((r.id, *by)), detail=(("entailed_by", list(by)),),
-                help="remove the rule, or make it say something the others do not"))
-        elif ans.result == "unknown":
-            unknown.append(timeout_finding("redundancy", f"rule {r.id}", verdict, (r.id,),
-                                           ctx.spans((r.id,))))
-    return CheckResult("redundancy", len(ctx.rules), tuple(findings), tuple(unknown),
-                       time.perf_counter() - start, UNBOUNDED)
+    g = ctx.ground
+    sharing = _shares_heads(g)
+    goals = {r.id: _matters(g, r.id) for r in ctx.rules if r.id in sharing}
+    _met, never, unknown = cover(g.solver, goals)
+    findings = []
+    for rid, ans in sorted(never.items()):
+        if check(g.solver, [assume(g.solver, _fires_at_all(g, rid))]).result != "sat":
+            continue  # a rule that never fires is reported by the vacuity check
+        by, extra = _entailed_by(g, rid)
+        verdict = ans.validity(ctx.options.bound)
+        verdict = dataclasses.replace(verdict, seconds=verdict.seconds + extra)
+        findings.append(Finding(
+            "redundancy", CODES["redundancy"],
+            f"rule {rid} is redundant: {_list(by) or 'the other rules'} already conclude "
+            f"everything it concludes, in every scene of up to {ctx.options.bound} entities",
+            verdict, (rid, *by), ctx.spans((rid, *by)), detail=(("entailed_by", list(by)),),
+            help="remove the rule, or make it say something the others do not"))
+    unknowns = [timeout_finding("redundancy", f"rule {rid}", ans.validity(ctx.options.bound),
+                                (rid,), ctx.spans((rid,))) for rid, ans in sorted(unknown.items())]
+    return CheckResult("redundancy", len(ctx.rules), tuple(findings), tuple(unknowns),
+                       time.perf_counter() - start, _ground_encoding(ctx))
 
 
-class _Dependencies:
-    """Which rules can matter for a rule's entailment: those concluding a derived predicate it
-    mentions, closed under what they mention in turn."""
-
-    def __init__(self, program: Program) -> None:
-        self.heads: dict[str, set[str]] = {}
-        self.uses: dict[str, set[str]] = {}
-        aux = {a.name: a for a in program.auxiliaries}
-        for c in program.clauses:
-            if c.head.pred in aux:
-                continue
-            self.heads.setdefault(c.rule_id, set()).add(c.head.pred)
-            used = self.uses.setdefault(c.rule_id, set())
-            for x in c.body:
-                if x.naf:
-                    used.update(y.pred for d in aux[x.pred].disjuncts for y in d
-                                if y.kind is Kind.DERIVED)
-                elif x.kind is Kind.DERIVED:
-                    used.add(x.pred)
-
-    def relevant(self, rule_id: str) -> list[str]:
-        preds = set(self.heads.get(rule_id, ())) | self.uses.get(rule_id, set())
-        chosen: set[str] = set()
-        changed = True
-        while changed:
-            changed = False
-            for r, heads in self.heads.items():
-                if r not in chosen and heads & preds:
-                    chosen.add(r)
-                    preds |= self.uses.get(r, set())
-                    changed = True
-        return sorted(chosen)
+def _ground_encoding(ctx: Context) -> str:
+    return (f"ground over {ctx.options.bound} entities, Clark completion of the derived "
+            "predicates (the closure's stratified reading)")
 
 
-def _rule_vars(enc: FolEncoding, rule_id: str) -> list[str]:
-    return list(dict.fromkeys(v for c in enc.rule_clauses(rule_id) for v in c.head.args))
+def _matters(g: Grounding, rule_id: str, others: dict[str, z3.BoolRef] | None = None
+             ) -> z3.BoolRef:
+    """Some scene where the rule derives an atom that no other rule derives (with `others`,
+    another rule's support counts only when its literal is assumed)."""
+    cases = []
+    for (rid, key), bodies in g.fires.items():
+        if rid != rule_id:
+            continue
+        support = [b if others is None else all_of([others[inst.clause.rule_id], b])
+                   for b, inst in zip(g.support[key], g.instances[key])
+                   if inst.clause.rule_id != rule_id]
+        unsupported = z3.Not(any_of(support)) if support else None
+        cases.extend(all_of([b, unsupported]) if unsupported is not None else b for b in bodies)
+    return any_of(cases)
 
 
-def _safe(rule_id: str) -> str:
-    return rule_id.replace("-", "_")
+def _shares_heads(g: Grounding) -> set[str]:
+    """Rules with a conclusion some other rule also draws (only those can be redundant)."""
+    by_pred: dict[str, set[str]] = {}
+    for (rid, key) in g.fires:
+        by_pred.setdefault(key[0], set()).add(rid)
+    return {r for rules in by_pred.values() if len(rules) > 1 for r in rules}
+
+
+def _fires_at_all(g: Grounding, rule_id: str) -> z3.BoolRef:
+    return any_of([b for (rid, _), bodies in g.fires.items() if rid == rule_id for b in bodies])
+
+
+def _entailed_by(g: Grounding, rule_id: str) -> tuple[tuple[str, ...], float]:
+    """A subset-minimal set of other rules that still covers every conclusion of the rule: the
+    minimized unsat core over one literal per other rule."""
+    keys = {key for (rid, key) in g.fires if rid == rule_id}
+    names = sorted({inst.clause.rule_id for key in keys for inst in g.instances[key]}
+                   - {rule_id})
+    lits = {r: z3.Bool(f"by!{rule_id}!{r}") for r in {i.clause.rule_id for key in keys
+                                                       for i in g.instances[key]}}
+    goal = assume(g.solver, _matters(g, rule_id, lits))
+    ans = check(g.solver, [goal, *(lits[n] for n in names)])
+    if ans.result != "unsat":
+        return tuple(names), ans.seconds
+    core = [c for c in g.solver.unsat_core() if str(c) != str(goal)]
+    core, extra = minimize_core(g.solver, core, [goal])
+    prefix = f"by!{rule_id}!"
+    return tuple(sorted(str(c).removeprefix(prefix) for c in core)), ans.seconds + extra
 
 
 def _list(ids: tuple[str, ...]) -> str:
@@ -157,116 +148,35 @@ def _list(ids: tuple[str, ...]) -> str:
 
 # ---- vacuity ------------------------------------------------------------------------------------
 def vacuity(ctx: Context) -> CheckResult:
-    """A rule whose premises cannot hold together (unbounded, derived premises free), or that
-    can never fire in a scene (bounded, with the closure's reading: derived premises need a
-    rule that derives them, and the exception must not hold)."""
+    """A rule that fires in no scene of up to k entities (with the closure's reading: derived
+    premises need a rule that derives them, and the exception must not hold). For a rule whose
+    premises are all observable and that has no exception, k entities are enough for every
+    scene: its verdict is unbounded."""
     start = time.perf_counter()
-    enc = ctx.fol
-    s = new_solver(ctx.options.timeout, quantified=True)
-    s.add(enc.axioms())
-    findings, unknown, alive = [], [], []
-    for r in ctx.rules:
-        lit = z3.Bool(f"premises:{r.id}")
-        s.add(z3.Implies(lit, _premises(enc, r.id)))
-        ans = check(s, [lit])
-        if ans.result == "unsat":
-            findings.append(Finding(
-                "vacuity", CODES["vacuity"], f"rule {r.id} is vacuous: its conditions cannot hold "
-                "together under the vocabulary's sorts and exclusions", ans.satisfiability(None),
-                (r.id,), ctx.spans((r.id,)), help="drop the condition that clashes with the "
-                "others, or fix the sorts or exclusions that forbid it"))
-        elif ans.result == "unknown":
-            unknown.append(timeout_finding("vacuity", f"rule {r.id}", ans.satisfiability(None),
-                                           (r.id,), ctx.spans((r.id,))))
-        else:
-            alive.append(r)
-    needs_closure = [r for r in alive if _needs_closure(ctx, r.id)]
-    f2, u2 = _never_fires(ctx, needs_closure)
-    return CheckResult("vacuity", len(ctx.rules), tuple(findings + f2), tuple(unknown + u2),
-                       time.perf_counter() - start,
-                       f"{UNBOUNDED}; then ground over {ctx.options.bound} entities "
-                       "with completion for rules with derived premises or exceptions")
-
-
-def _premises(enc: FolEncoding, rule_id: str) -> z3.BoolRef:
-    clauses = enc.rule_clauses(rule_id)
-    first = clauses[0].head
-    same = [c for c in clauses if c.head == first]
-    args = [enc.const(f"pr_{_safe(rule_id)}_{i}") for i in range(len(first.args))]
-    return enc.firing(same, args, premises_only=True)
-
-
-def _needs_closure(ctx: Context, rule_id: str) -> bool:
-    return any(x.naf or x.kind is Kind.DERIVED for c in ctx.program.clauses
-               if c.rule_id == rule_id for x in c.body)
-
-
-def _never_fires(ctx: Context, rules: list[Rule]) -> tuple[list[Finding], list[Finding]]:
-    """Covering: ask for a scene where some undecided rule fires; mark every rule that fires in
-    it; repeat until no undecided rule can fire (or the solver gives up)."""
-    if not rules:
-        return [], []
     g = ctx.ground
-    fires = {r.id: any_of([b for (rid, _), bodies in g.fires.items() if rid == r.id
-                           for b in bodies]) for r in rules}
-    premises = {r.id: any_of(g.premises.get(r.id, [])) for r in rules}
-    never, unknown = _cover(g.solver, fires)
-    findings, unknowns = [], []
-    bound = ctx.options.bound
-    for rid, ans in never.items():
-        held = check(g.solver, [_assume(g.solver, premises[rid])])
-        if held.result == "unsat":
-            why = "its premises never hold together in a scene: a derived premise is never " \
-                  "concluded with the others"
-        else:
-            why = "its exception holds whenever its premises do"
-        findings.append(Finding("vacuity", CODES["vacuity"], f"rule {rid} never fires: {why}",
+    fires = {r.id: _fires_at_all(g, r.id) for r in ctx.rules}
+    _met, never, unknown = cover(g.solver, fires)
+    findings = []
+    for rid, ans in sorted(never.items()):
+        held = check(g.solver, [assume(g.solver, any_of(g.premises.get(rid, [])))])
+        why = ("its premises never hold together in a valid scene" if held.result == "unsat"
+               else "its exception holds whenever its premises do")
+        bound = None if _exact(ctx, rid) else ctx.options.bound
+        findings.append(Finding("vacuity", CODES["vacuity"], f"rule {rid} is vacuous: {why}",
                                 ans.satisfiability(bound), (rid,), ctx.spans((rid,)),
-                                help="check the exception and the rules the premises rely on"))
-    for rid, ans in unknown.items():
-        unknowns.append(timeout_finding("vacuity", f"rule {rid}", ans.satisfiability(bound),
-                                        (rid,), ctx.spans((rid,))))
-    return findings, unknowns
+                                help="drop the condition that clashes with the others, or fix "
+                                     "the exception or the rules its premises rely on"))
+    unknowns = [timeout_finding("vacuity", f"rule {rid}", ans.satisfiability(ctx.options.bound),
+                                (rid,), ctx.spans((rid,))) for rid, ans in sorted(unknown.items())]
+    return CheckResult("vacuity", len(ctx.rules), tuple(findings), tuple(unknowns),
+                       time.perf_counter() - start, _ground_encoding(ctx))
 
 
-_ASSUME = [0]
-
-
-def _assume(solver: z3.Solver, formula: z3.BoolRef) -> z3.BoolRef:
-    """A fresh literal implying the formula, to ask for it as an assumption."""
-    _ASSUME[0] += 1
-    lit = z3.Bool(f"q!{_ASSUME[0]}")
-    solver.add(z3.Implies(lit, formula))
-    return lit
-
-
-def _cover(solver: z3.Solver, goals: dict[str, z3.BoolRef]
-           ) -> tuple[dict[str, Answer], dict[str, Answer]]:
-    """Goals no model satisfies (with the final unsat answer), and those left unknown."""
-    undecided = dict(goals)
-    while undecided:
-        ans = check(solver, [_assume(solver, any_of(list(undecided.values())))])
-        if ans.result == "unsat":
-            return {k: ans for k in undecided}, {}
-        if ans.result == "unknown":
-            return _one_by_one(solver, undecided)
-        model = solver.model()
-        hit = [k for k, f in undecided.items() if z3.is_true(model.eval(f, True))]
-        for k in hit:
-            del undecided[k]
-    return {}, {}
-
-
-def _one_by_one(solver: z3.Solver, goals: dict[str, z3.BoolRef]
-                ) -> tuple[dict[str, Answer], dict[str, Answer]]:
-    never, unknown = {}, {}
-    for k, f in goals.items():
-        ans = check(solver, [_assume(solver, f)])
-        if ans.result == "unsat":
-            never[k] = ans
-        elif ans.result == "unknown":
-            unknown[k] = ans
-    return never, unknown
+def _exact(ctx: Context, rule_id: str) -> bool:
+    """Observable premises only, no exception, no more variables than the bound."""
+    clauses = [c for c in ctx.program.clauses if c.rule_id == rule_id]
+    return all(x.kind is not Kind.DERIVED and not x.naf for c in clauses for x in c.body) \
+        and all(len(c.variables) <= ctx.options.bound for c in clauses)
 
 
 # ---- equivalence --------------------------------------------------------------------------------
@@ -275,7 +185,7 @@ def equivalence(ctx: Context) -> CheckResult:
     with the same conclusions? (Z3 equivalence of the lowered clauses, unbounded.)"""
     start = time.perf_counter()
     enc = ctx.fol
-    s = new_solver(ctx.options.timeout, quantified=True)
+    s = new_solver(ctx.options.timeout, quantified=True, rlimit=ctx.options.rlimit)
     s.add(enc.axioms())
     findings, unknown, asked = [], [], 0
     for a, rf in ctx.corpus.ast_rules:
@@ -286,6 +196,8 @@ def equivalence(ctx: Context) -> CheckResult:
         if english is None:
             continue
         asked += 1
+        if english.logic == rule.logic:
+            continue  # the same IR: equivalent without asking the solver
         found, ans = _compare(ctx, s, enc, rule, english)
         if found is not None:
             findings.append(found)
@@ -329,7 +241,7 @@ def _compare(ctx: Context, s: z3.Solver, enc: FolEncoding, fol: Rule, english: R
         args = [enc.const(f"eq_{_safe(fol.id)}_{i}") for i in range(len(key[1]))]
         phi_f = enc.firing(heads_f[key], args)
         phi_e = enc_e.firing(heads_e[key], args)
-        ans = check(s, [_assume(s, z3.Xor(phi_f, phi_e))])
+        ans = check(s, [assume(s, z3.Xor(phi_f, phi_e))])
         total += ans.seconds
         if ans.result == "unknown":
             return None, ans
@@ -381,3 +293,30 @@ def _countermodel(enc: FolEncoding, model: z3.ModelRef, args: list[z3.ExprRef], 
             if z3.is_true(model.eval(enc.atom(name, combo), True)):
                 facts.append(f"{name}({', '.join(names[str(c)] for c in combo)})")
     return ", ".join(facts) or "no condition of the FOL form holds"
+
+
+# ---- all checks ---------------------------------------------------------------------------------
+RUNNERS = {"consistency": consistency, "conflicts": conflicts, "redundancy": redundancy,
+           "vacuity": vacuity, "equivalence": equivalence}
+
+
+def run_checks(corpus: Corpus, checks: tuple[str, ...] = CHECKS,
+               options: Options | None = None) -> Report:
+    """Run the named checks (in the order of CHECKS) on one prepared context."""
+    start = time.perf_counter()
+    ctx = Context(corpus, options)
+    results = tuple(RUNNERS[c](ctx) for c in CHECKS if c in checks)
+    return Report(results, time.perf_counter() - start, len(corpus.rules))
+
+
+_CACHE: list[tuple[Corpus, Report]] = []
+
+
+def cached_report(corpus: Corpus) -> Report:
+    """Every check on a corpus, run once however many lint rules ask (keyed by the object)."""
+    for c, report in _CACHE:
+        if c is corpus:
+            return report
+    report = run_checks(corpus)
+    _CACHE[:] = [(corpus, report)]
+    return report

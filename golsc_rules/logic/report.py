@@ -105,3 +105,26 @@ def timeout_finding(check: str, what: str, verdict: Verdict, rules: tuple[str, .
     return Finding(check, CODES["timeout"], f"{check}: the solver {word} on {what}; the answer is "
                    "unknown", verdict, rules, spans,
                    help="raise --timeout, or lower --bound for the bounded checks")
+
+
+def deep_diagnostics(corpus: object, code: str) -> list[tuple[str, Span | None, str]]:
+    """(message, span, help) of every finding with this code, from the checks run once per
+    corpus (for the `lint --deep` rules Z501-Z506; imports z3 only when called)."""
+    from golsc_rules.errors import GolscError
+    from golsc_rules.logic.checks import cached_report
+
+    try:
+        report = cached_report(corpus)  # type: ignore[arg-type]
+    except GolscError:
+        return []  # the corpus has errors that plain lint reports
+    out = []
+    for f in report.findings:
+        if f.code != code:
+            continue
+        span = next((s for s in f.spans if s is not None), None)
+        text = f"{f.message} [{f.verdict.describe()}]"
+        if f.witness is not None:
+            import json
+            text += f"; witness scene: {json.dumps(f.witness.to_json())}"
+        out.append((text, span, f.help))
+    return out

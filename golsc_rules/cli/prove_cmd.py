@@ -1,0 +1,132 @@
+"""`golsc-rules prove`: the Z3 corpus checks (consistency, conflicts, redundancy, vacuity,
+equivalence) with SZS verdicts, or, with `--facts SCENE GOAL`, one goal in one scene."""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import json
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from golsc_rules.cli.closure_cmd import RulesOpt, VocabOpt, _print_diagnostics
+from golsc_rules.errors import GolscError, Severity
+
+EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
+CHECK_NAMES = ("consistency", "conflicts", "redundancy", "vacuity", "equivalence")
+# R406 (the two forms' IRs differ) is what the equivalence check decides semantically.
+_TOLERATED = frozenset({"R406"})
+
+
+class ProveFormat(str, Enum):
+    text = "text"
+    json = "json"
+
+
+def register(app: typer.Typer) -> None:
+    """Add the `prove` command."""
+    app.command("prove")(prove)
+
+
+def prove(goal: Annotated[Optional[str], typer.Argument(
+              help="With --facts: the conclusion to prove in the scene, e.g. "
+                   "'MustYield(v1, p1)'.", show_default=False)] = None,
+          check: Annotated[Optional[list[str]], typer.Option(
+              "--check", help="consistency, conflicts, redundancy, vacuity, equivalence or all "
+              "(repeatable, comma-separated).", show_default=False)] = None,
+          facts: Annotated[Optional[Path], typer.Option(
+              "--facts", help="A scene file (JSON): prove GOAL in it instead of checking the "
+              "corpus.", show_default=False)] = None,
+          timeout: Annotated[float, typer.Option(
+              "--timeout", help="Seconds per solver call.")] = 10.0,
+          bound: Annotated[int, typer.Option(
+              "--bound", help="Entities in the bounded (ground) encoding.")] = 4,
+          output_format: Annotated[ProveFormat, typer.Option(
+              "--format", help="Output format.")] = ProveFormat.text,
+          rules: RulesOpt = None, vocab: VocabOpt = None) -> None:
+    """Check the corpus with Z3. Exit 0 when every check passes, 1 on findings or unknowns."""
+    if timeout <= 0 or bound < 1:
+        _usage("--timeout must be positive and --bound at least 1")
+    corpus = _corpus(rules, vocab)
+    if facts is not None:
+        raise typer.Exit(_goal(corpus, facts, goal, output_format.value, timeout))
+    if goal is not None:
+        _usage(f"unexpected argument {goal!r}: a goal needs --facts SCENE.json")
+    from golsc_rules.logic.checks import run_checks
+    from golsc_rules.logic.context import Options
+
+    report = run_checks(corpus, _checks(check), Options(timeout=timeout, bound=bound))
+    if output_format is ProveFormat.json:
+        typer.echo(json.dumps(report.to_json(), indent=2))
+    else:
+        _text(report)
+    raise typer.Exit(EXIT_CLEAN if report.passed else EXIT_FINDINGS)
+
+
+def _usage(message: str, help: str = "") -> None:
+    typer.echo(f"error: {message}", err=True)
+    if help:
+        typer.echo(f"  help: {help}", err=True)
+    raise typer.Exit(EXIT_USAGE)
+
+
+def _checks(given: Optional[list[str]]) -> tuple[str, ...]:
+    names = [n.strip() for v in (given or ["all"]) for n in v.split(",") if n.strip()]
+    bad = [n for n in names if n not in (*CHECK_NAMES, "all")]
+    if bad:
+        _usage(f"unknown check: {', '.join(bad)}", f"the checks are: {', '.join(CHECK_NAMES)}, all")
+    return CHECK_NAMES if "all" in names else tuple(n for n in CHECK_NAMES if n in names)
+
+
+def _corpus(rules: Optional[list[Path]], vocab: Optional[list[Path]]):  # type: ignore[no-untyped-def]
+    from golsc_rules.ir.corpus import load_corpus
+
+    try:
+        corpus, diags = load_corpus(rules, vocab)
+    except GolscError as exc:
+        _print_diagnostics(exc.diagnostics)
+        raise typer.Exit(EXIT_USAGE) from None
+    errors = [d for d in diags if d.severity == Severity.ERROR and d.code not in _TOLERATED]
+    if errors:
+        typer.echo(f"error: the rules have {len(errors)} errors; run `golsc-rules lint` to see "
+                   "them", err=True)
+        raise typer.Exit(EXIT_FINDINGS)
+    return corpus
+
+
+def _goal(corpus, facts: Path, goal: Optional[str], output_format: str,  # type: ignore[no-untyped-def]
+          timeout: float) -> int:
+    if goal is None:
+        _usage("--facts needs a GOAL, e.g. golsc-rules prove --facts scene.json "
+               "'MustYield(v1, p1)'")
+    name = "golsc_rules.cli.prove_goal"
+    if importlib.util.find_spec(name) is None:
+        typer.echo("error: proving a goal in a scene is not available in this build "
+                   "(golsc_rules.cli.prove_goal is missing)", err=True)
+        typer.echo("  help: run `golsc-rules prove` without --facts for the corpus checks, or "
+                   "`golsc-rules closure --facts SCENE` for what a scene entails", err=True)
+        return EXIT_USAGE
+    run_goal = importlib.import_module(name).run_goal
+    return int(run_goal(corpus, facts, goal, output_format, timeout))
+
+
+def _text(report) -> None:  # type: ignore[no-untyped-def]
+    for result in report.results:
+        for f in (*result.findings, *result.unknown):
+            where = next((str(s) for s in f.spans if s is not None), "")
+            typer.echo(f"{where + ': ' if where else ''}{f.code} {f.message}")
+            typer.echo(f"  verdict: {f.verdict.describe()}")
+            if f.witness is not None:
+                typer.echo(f"  witness: {json.dumps(f.witness.to_json())}")
+            if f.help:
+                typer.echo(f"  help: {f.help}")
+    for result in report.results:
+        typer.echo(f"{result.check:<12} {result.status:<8} {result.asked:>5} asked  "
+                   f"{len(result.findings)} findings  {len(result.unknown)} unknown  "
+                   f"{result.seconds:6.2f} s  {result.encoding}")
+    word = "passed" if report.passed else ("unknown" if not any(r.findings for r in
+                                                                report.results) else "failed")
+    typer.echo(f"{report.rules} rules: {word} ({report.seconds:.1f} s)")
