@@ -24,3 +24,19 @@ def test_quick_closure_bench_agrees_with_clingo_on_every_row():
         assert cells[-1] == "yes", row
         assert int(cells[3].replace(",", "")) > 0, row  # something was derived
         assert all(float(c.split()[0].replace(",", "")) > 0 for c in cells[4:10]), row
+
+
+def test_a_row_that_disagrees_is_marked_and_a_slow_one_flagged():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("bench_closure",
+                                                  REPO / "bench" / "bench_closure.py")
+    assert spec is not None and spec.loader is not None
+    bench = importlib.util.module_from_spec(spec)
+    sys.modules["bench_closure"] = bench
+    spec.loader.exec_module(bench)
+    rows = [bench.Row("w", 5, False, 10, 3, 0.001, 0.01, 0.01, 0.02, True),
+            bench.Row("w", 20, True, 10, 3, 0.005, 0.01, 0.01, 0.02, False)]
+    lines = bench.table(rows).splitlines()
+    assert lines[2].endswith("| 0.10 | 0.50 | yes |")
+    assert "| 20, dense |" in lines[3] and lines[3].endswith("| 0.50 (over 0.3) | 0.50 | NO |")
