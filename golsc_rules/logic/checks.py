@@ -142,6 +142,10 @@ def _entailed_by(g: Grounding, rule_id: str) -> tuple[tuple[str, ...], float]:
     return tuple(sorted(str(c).removeprefix(prefix) for c in core)), ans.seconds + extra
 
 
+def _safe(rule_id: str) -> str:
+    return rule_id.replace("-", "_")
+
+
 def _list(ids: tuple[str, ...]) -> str:
     return ", ".join(ids[:-1]) + (" and " if len(ids) > 1 else "") + ids[-1] if ids else ""
 

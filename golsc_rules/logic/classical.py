@@ -50,7 +50,7 @@ class Classical:
             lit = z3.Bool(f"constraint:{i}")
             self.constraint_lit[str(lit)] = (con, lit)
             for left, right in self._pattern_pairs(con):
-                if left in self.atoms and right in self.atoms:
+                if left != right and left in self.atoms and right in self.atoms:
                     self.solver.add(z3.Implies(lit, z3.Not(z3.And(self.atoms[left],
                                                                   self.atoms[right]))))
         return self

@@ -16,9 +16,9 @@ from golsc_rules.ir.vocabulary import Pattern, Vocabulary
 from golsc_rules.logic.context import Context
 from golsc_rules.logic.ground import Grounding, Key, all_of, any_of
 from golsc_rules.logic.report import CODES, CheckResult, Finding, Witness, timeout_finding
-from golsc_rules.logic.solver import Answer, assume, check, cover
+from golsc_rules.logic.solver import assume, check, cover
 from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, \
-    empty_sorts, pattern_text
+    empty_sorts
 from golsc_rules.logic.verdict import SZS, Verdict
 
 
@@ -129,7 +129,9 @@ class _Goals:
         out = []
         for values in itertools.product(range(self.g.k), repeat=len(names)):
             env = dict(zip(names, values))
-            out.append((_key(c.left, env), _key(c.right, env)))
+            left, right = _key(c.left, env), _key(c.right, env)
+            if left != right:  # one atom is not two atoms holding together
+                out.append((left, right))
         return out
 
     def pair(self, p: Pair) -> z3.BoolRef:
@@ -165,13 +167,11 @@ def _finding(ctx: Context, goals: _Goals, p: Pair, goal: z3.BoolRef) -> Finding:
         return timeout_finding("conflicts", f"the witness of rules {p.left} and {p.right}",
                                Verdict(SZS.TIMEOUT, ctx.options.bound, seconds), rules,
                                ctx.spans(rules))
-    names = dict(witness.entities)
     index = _names(g, model)
     atoms = goals.fired_atoms(p, model)
     la, ra = (_atom_text(k, index) for k in atoms) if atoms else ("?", "?")
     who = f"rule {p.left} concludes {la} and itself concludes {ra}" if p.left == p.right \
         else f"rule {p.left} concludes {la} and rule {p.right} concludes {ra}"
-    del names
     return Finding(
         "conflicts", CODES["conflicts"],
         f"rules {p.left} and {p.right} conflict: in the witness scene {who}, which "
@@ -287,8 +287,3 @@ def _atom_text(key: Key, names: dict[int, str]) -> str:
     return f"{key[0]}({', '.join(names.get(a, f'e{a}') for a in key[1])})"
 
 
-def unknown_answer(seconds: float) -> Answer:
-    return Answer("unknown", seconds, "timeout")
-
-
-del pattern_text

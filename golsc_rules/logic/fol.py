@@ -19,6 +19,9 @@ from golsc_rules.ir.vocabulary import Pattern, Vocabulary
 from golsc_rules.logic.theory import Constraint, conclusion_exclusions, empty_sorts
 
 
+_ENCODINGS = [0]
+
+
 class FolEncoding:
     """Z3 terms for one vocabulary and program over an uninterpreted sort of entities."""
 
@@ -27,7 +30,8 @@ class FolEncoding:
         self.program = program
         self.entity = z3.DeclareSort("Entity")
         names = list(vocab.sorts)
-        self.kind_sort, consts = z3.EnumSort("Kind", names)
+        _ENCODINGS[0] += 1  # Z3 keeps sort names per context: one enumeration per encoding
+        self.kind_sort, consts = z3.EnumSort(f"Kind{_ENCODINGS[0]}", names)
         self.kind = dict(zip(names, consts))
         self.sort_of = z3.Function("sort_of", self.entity, self.kind_sort)
         self.desc = {s: [t for t in names if vocab.is_subsort(t, s)] for s in names}
