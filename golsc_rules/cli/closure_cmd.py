@@ -108,7 +108,9 @@ def _json(engine, d) -> dict[str, object]:  # type: ignore[no-untyped-def]
             "absent": [engine.exception_text(a) for a in d.absent]}
 
 
-def export(to: Annotated[str, typer.Option("--to", help="Target language: asp.")],
+def export(to: Annotated[str, typer.Option(
+    "--to", help="Target language: asp (clingo), smtlib (SMT-LIB 2), tptp (TPTP FOF). With "
+    "--facts, smtlib and tptp give the ground completion over the scene (docs/exports.md).")],
            rules: RulesOpt = None, vocab: VocabOpt = None,
            facts: Annotated[Optional[Path], typer.Option(
                "--facts", help="Also export this scene's facts.")] = None) -> None:

@@ -22,6 +22,24 @@ def export_asp(corpus: Corpus, scene: Scene | None = None) -> str:
     return asp.export(lower(corpus.rules, corpus.vocabulary), scene)
 
 
+def export_smtlib(corpus: Corpus, scene: Scene | None = None) -> str:
+    """SMT-LIB 2: the rules' first-order completion; with a scene, its ground completion."""
+    from golsc_rules.export import smtlib
+    from golsc_rules.ir.program import lower
+
+    return smtlib.export(lower(corpus.rules, corpus.vocabulary), corpus.vocabulary, scene)
+
+
+def export_tptp(corpus: Corpus, scene: Scene | None = None) -> str:
+    """TPTP FOF: the rules' first-order completion; with a scene, its ground completion."""
+    from golsc_rules.export import tptp
+    from golsc_rules.ir.program import lower
+
+    return tptp.export(lower(corpus.rules, corpus.vocabulary), corpus.vocabulary, scene)
+
+
 EXPORTERS: dict[str, Exporter] = {
     "asp": export_asp,
+    "smtlib": export_smtlib,
+    "tptp": export_tptp,
 }
