@@ -76,15 +76,19 @@ class _Gen:
             self.lines.append("    " * self.depth + line)
 
     def rel(self, lit: Lit) -> str:
+        self.slots.append(("rel", lit.name, ()))
+        if not self.text:
+            return ""
         name = f"r_{len(self.preamble)}"
         self.preamble.append(f"    {name} = R.get({lit.name!r}, EMPTY)")
-        self.slots.append(("rel", lit.name, ()))
         return name
 
     def index(self, lit: Lit, positions: tuple[int, ...]) -> str:
+        self.slots.append(("index", lit.name, positions))
+        if not self.text:
+            return ""
         name = f"i_{len(self.preamble)}"
         self.preamble.append(f"    {name} = I({lit.name!r}, {positions!r})")
-        self.slots.append(("index", lit.name, positions))
         self.indexes.append((lit.name, positions))
         return name
 
@@ -112,17 +116,19 @@ class _Gen:
 
     def loop(self, source: str, args: list[str], src: _Source) -> None:
         target, tests, numbers, checks = self.pattern(args)
-        self.emit(f"for {target} in {source}:")
         self.ops.append(("loop", src, tuple(numbers), tuple(checks)))
-        self.depth += 1
-        if tests:
-            self.emit(f"if {' and '.join(tests)}:")
+        if self.text:
+            self.emit(f"for {target} in {source}:")
             self.depth += 1
+            if tests:
+                self.emit(f"if {' and '.join(tests)}:")
+                self.depth += 1
 
     def test(self, conds: list[str], data: list[tuple[int, tuple[int, ...], bool]]) -> None:
-        self.emit(f"if {' and '.join(conds)}:")
         self.ops.append(("test", tuple(data)))
-        self.depth += 1
+        if self.text:
+            self.emit(f"if {' and '.join(conds)}:")
+            self.depth += 1
 
     def ground_key(self, lit: Lit) -> str:
         return key_expr([self.var[a] for a in lit.args]) if lit.args else "()"
@@ -161,38 +167,45 @@ def _generate(clause: Clause, driver: int, big: Collection[str], text: bool = Tr
     data: list[tuple[int, tuple[int, ...], bool]] = []
     for lit in steps:
         if all(a in g.bound for a in lit.args):
-            pending.append(f"{g.ground_key(lit)} {'not in' if lit.naf else 'in'} {g.rel(lit)}")
+            rel = g.rel(lit)
+            if text:
+                pending.append(f"{g.ground_key(lit)} {'not in' if lit.naf else 'in'} {rel}")
             data.append((len(g.slots) - 1, tuple(g.num[a] for a in lit.args), lit.naf))
             continue
-        if pending:
+        if data:
             g.test(pending, data)
             pending, data = [], []
         positions = tuple(i for i, a in enumerate(lit.args) if a in g.bound)
         free = [a for a in lit.args if a not in g.bound]
         if positions:
-            bound_key = key_expr([g.var[lit.args[i]] for i in positions])
             name = g.index(lit, positions)
-            g.loop(f"{name}.get({bound_key}, ())", free,
+            source = f"{name}.get({key_expr([g.var[lit.args[i]] for i in positions])}, ())" \
+                if text else ""
+            g.loop(source, free,
                    ("index", len(g.slots) - 1, tuple(g.num[lit.args[i]] for i in positions)))
         elif lit.name == clause.head.name:  # the plan adds to this relation: scan a copy
             g.loop(f"list({g.rel(lit)})", free, ("rel", len(g.slots) - 1, True))
         else:
             g.loop(g.rel(lit), free, ("rel", len(g.slots) - 1, False))
-    if pending:
+    if data:
         g.test(pending, data)
-    head = g.ground_key(clause.head)
+    keep = not set(g.variables) <= set(clause.head.args)
+    g.ops.append(("emit", tuple(g.num[a] for a in clause.head.args), keep))
+    if text:
+        _emit_head(g, keep)
+    return g
+
+
+def _emit_head(g: _Gen, keep: bool) -> None:
     variables = g.variables
     values = key_expr([g.var[v] for v in variables]) if len(variables) != 1 \
         else f"({g.var[variables[0]]},)"
-    keep = not set(variables) <= set(clause.head.args)
     # when the head holds every variable, its values give the derivation: no tuple per atom
     values = f"(ci, {values})" if keep else "ci"
-    g.emit(f"k = {head}")
+    g.emit(f"k = {g.ground_key(g.clause.head)}")
     g.emit("if k not in H:")
     g.emit(f"    H[k] = {values}")
     g.emit("    new.append(k)")
-    g.ops.append(("emit", tuple(g.num[a] for a in clause.head.args), keep))
-    return g
 
 
 def _source(g: _Gen) -> str:
