@@ -251,7 +251,7 @@ def exception_text(program: Program, lit: Lit, env: dict[str, str]) -> str:
     for conj in aux.disjuncts:
         inner = " & ".join(_lit_text(b, local_env) for b in conj)
         local = list(dict.fromkeys(a for b in conj for a in b.args if a not in local_env))
-        if local and len(conj) > 1:
+        if len(conj) > 1 and (local or len(aux.disjuncts) > 1):
             inner = f"({inner})"
         parts.append(f"exists {', '.join(local)}. {inner}" if local else inner)
     return " | ".join(parts)
