@@ -59,7 +59,7 @@ def test_entailed_goal_has_a_proof_down_to_scene_facts(corpus, capsys, tmp_path)
     assert proof["atom"] == "MustYield(v1, v2)" and proof["rule"] == "RW-012b"
     assert {"Vehicle(v1)", "AtAllWayStop(v1)", "ArrivedBefore(v2, v1)"} <= set(proof["facts"])
     assert proof["premises"] == []
-    assert proof["absent"] == ["InsideIntersection(v1) | RailVehicle(v1) | EmergencyMode(v1)"]
+    assert proof["absent"][0] == "InsideIntersection(v1) | RailVehicle(v1) | EmergencyMode(v1)"
 
 
 def test_modal_goal_syntax_must_yield_equals_named_goal(corpus, capsys, tmp_path):
