@@ -10,7 +10,11 @@ import pytest
 
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import (
-    random_scene, workload_rules, workload_scene, workload_vocabulary)
+    random_scene,
+    workload_rules,
+    workload_scene,
+    workload_vocabulary,
+)
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.cases import load_cases
 from golsc_rules.ir.corpus import load_corpus

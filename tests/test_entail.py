@@ -8,8 +8,8 @@ import random
 from pathlib import Path
 
 import pytest
-
 from conftest import run_cli
+
 from golsc_rules.cli.prove_goal import run_goal
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import workload_rules, workload_scene, workload_vocabulary

@@ -22,8 +22,8 @@ from pathlib import Path
 
 import pytest
 import z3
-
 from conftest import run_cli
+
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import random_scene
 from golsc_rules.export import smtlib, tptp
@@ -72,7 +72,7 @@ def smt_ground_derived(text: str, scene: Scene) -> tuple[z3.Solver, list[z3.Bool
     solver = z3.Solver()
     solver.add(z3.parse_smt2_string(text))
     facts = {str(f) for f in scene.facts}
-    names = re.findall(r"^\(declare-const \|([^|]+)\| Bool\)$", text, re.M)
+    names = re.findall(r"^\(declare-const \|([^|]+)\| Bool\)$", text, re.MULTILINE)
     return solver, [z3.Bool(n) for n in names if n not in facts]
 
 
@@ -120,7 +120,8 @@ def test_smtlib_export_read_by_the_z3_binary(tmp_path: Path):
                       for a in ("MustYield(v1, v2)", "MustStop(v1)", "MayProceed(v1)"))
     path = tmp_path / "scene.smt2"
     path.write_text(exported.stdout + queries, encoding="utf-8")
-    out = subprocess.run([str(binary), str(path)], capture_output=True, text=True, timeout=60)
+    out = subprocess.run([str(binary), str(path)], capture_output=True, text=True, timeout=60,
+                         check=False)
     # the export's own (check-sat), then: entailed, entailed, not entailed (blocked)
     assert out.stdout.split() == ["sat", "unsat", "unsat", "sat"], out.stdout + out.stderr
 
@@ -206,7 +207,7 @@ def test_smtlib_rules_export_with_a_scene_is_the_closure(bundled):
 
 # ---- TPTP: tokenizer, syntax check, translation back to z3 ------------------------------------
 _TOKEN = re.compile(r"""\s+|%[^\n]*|(?P<tok>'(?:[^'\\]|\\.)*'|<=>|=>|!=|\$true|\$false
-                        |[A-Za-z][A-Za-z0-9_]*|[0-9]+|[()\[\],.:&|~!?=])""", re.X)
+                        |[A-Za-z][A-Za-z0-9_]*|[0-9]+|[()\[\],.:&|~!?=])""", re.VERBOSE)
 
 
 def tokens(text: str) -> list[str]:

@@ -162,9 +162,8 @@ def render_text(result: Entailment, scene: Scene) -> str:
         return "\n".join(lines)
     if not result.verdict.known:
         why = f": {result.verdict.reason}" if result.verdict.reason else ""
-        return (f"{result.goal}: unknown ({status}{why}); not reported as entailed")
-    lines = [f"{result.goal}: not entailed ({status}: the scene's perfect model makes it "
-             "false)"]
+        return f"{result.goal}: unknown ({status}{why}); not reported as entailed"
+    lines = [f"{result.goal}: not entailed ({status}: the scene's perfect model makes it false)"]
     if not result.attempts:
         lines.append(f"  no rule concludes {result.goal.partition('(')[0]}")
         return "\n".join(lines)

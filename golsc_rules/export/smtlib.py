@@ -13,7 +13,14 @@ import re
 from collections.abc import Sequence
 
 from golsc_rules.export.encoding import (
-    Case, Definition, GroundDef, GroundProgram, Symbol, completion, ground)
+    Case,
+    Definition,
+    GroundDef,
+    GroundProgram,
+    Symbol,
+    completion,
+    ground,
+)
 from golsc_rules.ir.program import Kind, Lit, Program
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
@@ -75,7 +82,7 @@ def _declare(pred: str, arity: int) -> str:
 
 def _sort_axioms(vocab: Vocabulary) -> list[str]:
     out = []
-    for s, sort in vocab.sorts.items():
+    for sort in vocab.sorts.values():
         if sort.parent is not None:
             out.append(f"(assert (forall ((x Entity)) (=> ({symbol(sort.predicate)} x) "
                        f"({symbol(vocab.sort_predicate(sort.parent))} x))))")

@@ -16,8 +16,15 @@ import re
 from collections.abc import Sequence
 
 from golsc_rules.export.encoding import (
-    Case, Definition, GroundDef, GroundProgram, Symbol, completion, ground)
-from golsc_rules.ir.program import Kind, Lit, Program
+    Case,
+    Definition,
+    GroundDef,
+    GroundProgram,
+    Symbol,
+    completion,
+    ground,
+)
+from golsc_rules.ir.program import Lit, Program
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
 
