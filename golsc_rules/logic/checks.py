@@ -72,23 +72,56 @@ def redundancy(ctx: Context) -> CheckResult:
     sharing = _shares_heads(g)
     goals = {r.id: _matters(g, r.id) for r in ctx.rules if r.id in sharing}
     _met, never, unknown = cover(g.solver, goals)
-    findings = []
+    findings, notes = [], []
     for rid, ans in sorted(never.items()):
         if check(g.solver, [assume(g.solver, _fires_at_all(g, rid))]).result != "sat":
             continue  # a rule that never fires is reported by the vacuity check
         by, extra = _entailed_by(g, rid)
+        general = restates(ctx, rid, by)
+        if general:
+            notes.append(f"{rid} restates {_list(general)} in a narrower case of another "
+                         "handbook section (kept for its citation; not a finding)")
+            continue
         verdict = ans.validity(ctx.options.bound)
         verdict = dataclasses.replace(verdict, seconds=verdict.seconds + extra)
+        verb = "concludes" if len(by) == 1 else "conclude"
         findings.append(Finding(
             "redundancy", CODES["redundancy"],
-            f"rule {rid} is redundant: {_list(by) or 'the other rules'} already conclude "
+            f"rule {rid} is redundant: {_list(by) or 'the other rules'} already {verb} "
             f"everything it concludes, in every scene of up to {ctx.options.bound} entities",
             verdict, (rid, *by), ctx.spans((rid, *by)), detail=(("entailed_by", list(by)),),
             help="remove the rule, or make it say something the others do not"))
     unknowns = [timeout_finding("redundancy", f"rule {rid}", ans.validity(ctx.options.bound),
                                 (rid,), ctx.spans((rid,))) for rid, ans in sorted(unknown.items())]
     return CheckResult("redundancy", len(ctx.rules), tuple(findings), tuple(unknowns),
-                       time.perf_counter() - start, _ground_encoding(ctx))
+                       time.perf_counter() - start, _ground_encoding(ctx), tuple(notes))
+
+
+def restates(ctx: Context, rule_id: str, by: tuple[str, ...]) -> tuple[str, ...]:
+    """The rules of `by` that the rule restates in a narrower case: each of its clauses has the
+    head and a superset of the premises of a clause of one of them, and each of them cites
+    another handbook section. Empty when the rule is not such a restatement."""
+    rule = ctx.corpus.rule(rule_id)
+    others = [ctx.corpus.rule(r) for r in by]
+    if rule is None or any(o is None or o.citation.handbook == rule.citation.handbook
+                           for o in others):
+        return ()
+    used: set[str] = set()
+    for c in _concluding(ctx, rule_id):
+        general = next((d.rule_id for r in by for d in _concluding(ctx, r)
+                        if d.head == c.head and _premises_of(d) <= _premises_of(c)), None)
+        if general is None:
+            return ()
+        used.add(general)
+    return tuple(sorted(used))
+
+
+def _concluding(ctx: Context, rule_id: str) -> list[Clause]:
+    return [c for c in ctx.program.clauses if c.rule_id == rule_id and not c.head.hidden]
+
+
+def _premises_of(c: Clause) -> frozenset[object]:
+    return frozenset(x for x in c.body if not x.naf)
 
 
 def _ground_encoding(ctx: Context) -> str:
@@ -102,7 +135,7 @@ def _matters(g: Grounding, rule_id: str, others: dict[str, z3.BoolRef] | None = 
     another rule's support counts only when its literal is assumed)."""
     cases = []
     for (rid, key), bodies in g.fires.items():
-        if rid != rule_id:
+        if rid != rule_id or not canonical(key[1]):
             continue
         support = [b if others is None else all_of([others[inst.clause.rule_id], b])
                    for b, inst in zip(g.support[key], g.instances[key])
@@ -121,13 +154,22 @@ def _shares_heads(g: Grounding) -> set[str]:
 
 
 def _fires_at_all(g: Grounding, rule_id: str) -> z3.BoolRef:
-    return any_of([b for (rid, _), bodies in g.fires.items() if rid == rule_id for b in bodies])
+    return any_of([b for (rid, key), bodies in g.fires.items()
+                   if rid == rule_id and canonical(key[1]) for b in bodies])
+
+
+def canonical(args: tuple[int, ...]) -> bool:
+    """The entities of a head in first-appearance order 0, 1, ...: renaming the active entities
+    maps any firing onto such a head, and the grounding is symmetric under renaming, so the
+    checks ask only about these instances."""
+    firsts = list(dict.fromkeys(args))
+    return firsts == list(range(len(firsts)))
 
 
 def _entailed_by(g: Grounding, rule_id: str) -> tuple[tuple[str, ...], float]:
     """A subset-minimal set of other rules that still covers every conclusion of the rule: the
     minimized unsat core over one literal per other rule."""
-    keys = {key for (rid, key) in g.fires if rid == rule_id}
+    keys = {key for (rid, key) in g.fires if rid == rule_id and canonical(key[1])}
     names = sorted({inst.clause.rule_id for key in keys for inst in g.instances[key]}
                    - {rule_id})
     lits = {r: z3.Bool(f"by!{rule_id}!{r}") for r in {i.clause.rule_id for key in keys

@@ -42,8 +42,13 @@ def conflicts(ctx: Context) -> CheckResult:
     pairs = candidate_pairs(ctx)
     goals = _Goals(g)
     by_name = {p.name: p for p in pairs}
-    formulas = {p.name: goals.pair(p) for p in pairs}
-    met, _never, unknown = cover(g.solver, formulas)
+    used = conclusion_exclusions(ctx.vocab, derived_heads(ctx.program))
+    first = check(g.solver, [assume(g.solver, goals.violated(used))]) if pairs else None
+    if first is not None and first.result == "unsat":
+        met, unknown = {}, {}  # one check settles every pair
+    else:
+        formulas = {p.name: goals.pair(p) for p in pairs}
+        met, _never, unknown = cover(g.solver, formulas)
     findings = [_finding(ctx, goals, by_name[n], formulas[n]) for n in sorted(met)]
     unknowns = [timeout_finding("conflicts", f"rules {by_name[n].left} and {by_name[n].right}",
                                 ans.satisfiability(ctx.options.bound),
@@ -73,8 +78,6 @@ def candidate_pairs(ctx: Context) -> list[Pair]:
         for (r1, a1), (r2, a2) in itertools.product(heads.get(c.left_name, []),
                                                     heads.get(c.right_name, [])):
             if symmetric and r1 > r2:
-                continue
-            if r1 == r2 and not symmetric and c.builtin:
                 continue
             if _sorts_meet(ctx.vocab, c, a1, a2):
                 out.setdefault((str(c), r1, r2), Pair(c, r1, r2))
@@ -125,14 +128,26 @@ class _Goals:
         return self._fire[(rule_id, key)]
 
     def bindings(self, c: Constraint) -> list[tuple[Key, Key]]:
+        """The constraint's ground instances up to renaming entities: its variables take the
+        first entities, in order (a permutation of the active entities maps any scene onto one
+        of these, and the encoding is symmetric under it)."""
         names = list(dict.fromkeys(c.left.args + c.right.args))
         out = []
-        for values in itertools.product(range(self.g.k), repeat=len(names)):
+        for values in _canonical(len(names), self.g.k):
             env = dict(zip(names, values))
             left, right = _key(c.left, env), _key(c.right, env)
             if left != right:  # one atom is not two atoms holding together
                 out.append((left, right))
         return out
+
+    def violated(self, constraints: list[Constraint]) -> z3.BoolRef:
+        """Some constraint is broken by the derived atoms (whichever rules derive them)."""
+        cases = []
+        for c in constraints:
+            for lk, rk in self.bindings(c):
+                if lk in self.g.idb and rk in self.g.idb:
+                    cases.append(all_of([self.g.idb[lk], self.g.idb[rk]]))
+        return any_of(cases)
 
     def pair(self, p: Pair) -> z3.BoolRef:
         cases = []
@@ -148,6 +163,16 @@ class _Goals:
             if a is not None and b is not None and z3.is_true(model.eval(all_of([a, b]), True)):
                 return lk, rk
         return None
+
+
+def _canonical(n: int, k: int) -> list[tuple[int, ...]]:
+    """Tuples of n entity indices whose distinct values first appear as 0, 1, 2, ..."""
+    out = []
+    for values in itertools.product(range(k), repeat=n):
+        firsts = list(dict.fromkeys(values))
+        if firsts == list(range(len(firsts))):
+            out.append(values)
+    return out
 
 
 def _key(p: Pattern, env: dict[str, int]) -> Key:
