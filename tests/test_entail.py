@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from conftest import run_cli
 
-from golsc_rules.cli.prove_goal import run_goal
+from golsc_rules.cli.prove_goal import render_text, run_goal
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import workload_rules, workload_scene, workload_vocabulary
 from golsc_rules.ir import formula as F
@@ -195,17 +195,31 @@ def test_goal_entity_of_the_wrong_sort_is_a_usage_error(corpus, capsys, tmp_path
 
 # ---- solver discipline ----------------------------------------------------------------------
 def test_a_timeout_is_never_entailed():
+    """A 1 ms budget on ever larger scenes: each answer is a Timeout (never entailed, no
+    proof) or the right one, and some answer is a Timeout."""
     vocab = workload_vocabulary()
     program = lower(workload_rules(vocab, seed=3), vocab)
-    scene = workload_scene(vocab, random.Random(5), 60, True)
-    atom = compile_program(program).closure(scene).atoms()[0]
-    modality, action = next((m, atom.pred[len(p):]) for p, m in F.MODAL_PREFIXES
-                            if atom.pred.startswith(p))
-    goal = GroundLiteral(F.Atom(action, atom.args), modality=modality)
-    slow = entail(vocab, program, scene, goal, timeout=0.001)
-    assert slow.verdict.status in (SZS.TIMEOUT, SZS.GAVE_UP)
-    assert not slow.entailed and slow.proof is None
-    assert entail(vocab, program, scene, goal, timeout=10.0).entailed
+    engine = compile_program(program)
+    rng = random.Random(5)
+    statuses = []
+    for n in (60, 150, 300):
+        scene = workload_scene(vocab, rng, n, True)
+        atom = engine.closure(scene).atoms()[0]
+        modality, action = next((m, atom.pred[len(p):]) for p, m in F.MODAL_PREFIXES
+                                if atom.pred.startswith(p))
+        goal = GroundLiteral(F.Atom(action, atom.args), modality=modality)
+        slow = entail(vocab, program, scene, goal, timeout=0.001)
+        statuses.append(slow.verdict.status)
+        if slow.verdict.status is SZS.TIMEOUT:
+            assert not slow.entailed and slow.proof is None and slow.attempts == ()
+            text = render_text(slow, scene)
+            assert text.startswith(f"{slow.goal}: unknown (Timeout")
+            assert text.endswith("not reported as entailed")
+            assert slow.to_json()["entailed"] is False
+            assert entail(vocab, program, scene, goal, timeout=10.0).entailed
+            break
+        assert slow.verdict.status is SZS.THEOREM and slow.proof is not None
+    assert SZS.TIMEOUT in statuses, statuses
 
 
 def test_json_and_text_are_deterministic(corpus, capsys, tmp_path):
