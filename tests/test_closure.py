@@ -275,6 +275,26 @@ def test_interpreted_plans_keep_the_derivations_of_compiled_ones():
     assert compile_program(_transitive()).plan(0, 0).source.startswith("def plan(")
 
 
+def test_exceptions_on_demand_keep_the_eager_closure_and_derivations():
+    # auxiliaries are only tested with `not`: a closure computes them for the keys tested,
+    # and all of them (with the derivations they would have had) when hidden atoms are read
+    corpus, _ = load_corpus()
+    lazy, eager = compile_program(corpus), compile_program(corpus)
+    eager._lazy = frozenset()
+    assert lazy._lazy and all(p.startswith("_unless_") for p in lazy._lazy)
+    rng = random.Random(21)
+    for _ in range(40):
+        s = random_scene(corpus.vocabulary, lazy.program, rng, rng.randint(2, 30), 3.0)
+        mine, full = lazy.closure(s), eager.closure(s)
+        assert mine.atoms() == full.atoms() and mine._pending and not full._pending
+        hidden = [a for a in full.atoms(hidden=True) if a.hidden]
+        assert all(a in mine for a in hidden[:20]) and mine._pending  # answered on demand
+        absent = {Lit(a.pred, ("nobody",) * len(a.args), Kind.DERIVED) for a in hidden}
+        assert not any(a in mine for a in absent)
+        assert mine.derivations(hidden=True) == full.derivations(hidden=True)
+        assert not mine._pending
+
+
 def test_the_garbage_collector_is_left_as_it_was():
     import gc
 

@@ -17,14 +17,14 @@ Measured against clingo in bench/bench_closure.py (docs/benchmarks.md).
 from __future__ import annotations
 
 import gc
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 
 from golsc_rules.closure.plan import ClauseFn, Plan, compile_plan, interpret_plan
 from golsc_rules.ir.corpus import Corpus
 from golsc_rules.ir.facts import GroundLiteral
-from golsc_rules.ir.program import Kind, Lit, Program, is_auxiliary, lower
+from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary, lower
 from golsc_rules.ir.rules import Rule
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
@@ -145,6 +145,23 @@ def _fill(index: dict, keys: Iterable, arity: int, positions: tuple[int, ...]) -
             index.setdefault(bound, []).append(to_key(tuple(args[i] for i in free)))
 
 
+class _OnDemand(dict):
+    """An exception auxiliary not computed yet: ``key in it`` asks whether its body holds for
+    the key (memoised). `Engine._complete` replaces it with the computed relation."""
+
+    __slots__ = ("check",)
+
+    def __init__(self, check: Callable[[Key], bool]) -> None:
+        super().__init__()
+        self.check = check
+
+    def __contains__(self, key: object) -> bool:
+        return self.check(key)
+
+
+_FOUND, _BOUND = "\x00found", "\x00bound"  # predicates of the existence plans
+
+
 class Closure:
     """Cn(facts + rules): every derived ground atom with one derivation. Read-only.
 
@@ -152,17 +169,28 @@ class Closure:
     """
 
     def __init__(self, engine: Engine, facts: tuple[GroundLiteral | Lit, ...], state: _State,
-                 recomputed: bool = False) -> None:
+                 recomputed: bool = False, pending: bool = False) -> None:
         self.engine = engine
         self.facts = facts
         self._state = state
         self.recomputed = recomputed  # set by `Engine.extend` when it fell back
+        self._pending = pending  # exception auxiliaries still on demand
         self._atoms: dict[bool, tuple[Lit, ...]] = {}
+
+    def _complete(self) -> _State:
+        """The state with every exception auxiliary computed (for hidden atoms, derivations)."""
+        if self._pending:
+            with _collector_paused():
+                self.engine._complete(self._state)
+            self._pending = False
+        return self._state
 
     def atoms(self, hidden: bool = False) -> tuple[Lit, ...]:
         """The derived atoms, sorted (exception auxiliaries only with `hidden`)."""
         found = self._atoms.get(hidden)
         if found is None:
+            if hidden:
+                self._complete()
             with _collector_paused():
                 found = self._atoms[hidden] = self._sorted_atoms(hidden)
         return found
@@ -195,6 +223,8 @@ class Closure:
         lit = self.engine.parse_atom(atom) if isinstance(atom, str) else atom
         if lit.kind is not Kind.DERIVED or lit.naf:
             return None
+        if is_auxiliary(lit.pred):
+            self._complete()
         found = self._state.R.get(lit.pred, {}).get(to_key(lit.args))
         if found is None:
             return None
@@ -235,6 +265,12 @@ class Engine:
         self._naf = frozenset(n for c, ns in zip(clauses, names)
                               for b, n in zip(c.body, ns) if b.naf)
         self._derived = frozenset(program.derived)
+        positive = {n for ns, pos in zip(names, self._positive) for n in (ns[i] for i in pos)}
+        # exception auxiliaries only ever tested with `not`: computed for the keys tested only
+        self._lazy = frozenset(p for p in program.derived
+                               if is_auxiliary(p) and p not in positive)
+        self._lazy_clauses = {p: tuple(i for i, h in enumerate(self._head) if h == p)
+                              for p in self._lazy}
         self._drivers = [tuple((i, ns[i]) for i in pos) for ns, pos in zip(names, self._positive)]
         self._fns: dict[tuple[int, int], ClauseFn] = {}  # compiled plans
         self._once: dict[tuple[int, int], ClauseFn] = {}  # interpreted, run once so far
@@ -258,7 +294,7 @@ class Engine:
         """
         new_facts = tuple(new_facts)
         keys = [_fact_key(f) for f in new_facts]
-        state = closure._state.copy()
+        state = closure._complete().copy()
         delta: dict[str, list] = {}
         for name, key in keys:
             if name in self._inputs and key not in state.R.get(name, ()):
@@ -272,7 +308,8 @@ class Engine:
         for comp in self._components:
             if self._incremental(state, comp, delta):
                 recomputed = self._compute(everything)
-                return Closure(self, everything, recomputed._state, recomputed=True)
+                return Closure(self, everything, recomputed._state, recomputed=True,
+                               pending=recomputed._pending)
         return Closure(self, everything, state)
 
     def parse_atom(self, text: str) -> Lit:
@@ -313,9 +350,41 @@ class Engine:
     def _compute(self, facts: tuple[GroundLiteral | Lit, ...]) -> Closure:
         with _collector_paused():
             state = self._initial(facts)
+            for p in self._lazy:
+                state.R[p] = _OnDemand(self._checker(state, p))
+            lazy = self._lazy
             for comp in self._components:
+                if not lazy.issuperset(comp.preds):
+                    self._full(state, comp)
+        return Closure(self, facts, state, pending=bool(lazy))
+
+    def _complete(self, state: _State) -> None:
+        """Compute the auxiliaries left on demand, with the plans and the order of `_compute`:
+        their premises were complete when they would have been computed, and have not changed
+        since, so each atom gets the derivation it would have had."""
+        for comp in self._components:
+            if self._lazy.issuperset(comp.preds):
+                for p in comp.preds:
+                    state.R[p] = {}
                 self._full(state, comp)
-        return Closure(self, facts, state)
+
+    def _checker(self, state: _State, aux: str) -> Callable[[Key], bool]:
+        memo: dict[Key, bool] = {}
+        clauses = self._lazy_clauses[aux]
+
+        def check(key: Key) -> bool:
+            found = memo.get(key)
+            if found is None:
+                found = memo[key] = any(self._holds(state, ci, key) for ci in clauses)
+            return found
+
+        return check
+
+    def _holds(self, state: _State, ci: int, key: Key) -> bool:
+        """Whether the body of clause `ci` holds with its head bound to `key`."""
+        fn = self._fns.get((ci, -1)) or self._first_uses(ci, -1)
+        state.R[_FOUND] = {}
+        return bool(fn(state.R, state.index, (key,), ci))
 
     def _initial(self, facts: tuple[GroundLiteral | Lit, ...]) -> _State:
         inputs: Relations = {name: {} for name in self._inputs}
@@ -340,13 +409,17 @@ class Engine:
 
     def _first_uses(self, ci: int, driver: int) -> ClauseFn:
         """A plan's first run is interpreted; the second compiles it (compiling takes longer
-        than a small join, and many plans of a program run once per process, or never)."""
+        than a small join, and many plans of a program run once per process, or never).
+        Driver -1 is the existence plan of an auxiliary's clause, its head bound."""
         key = (ci, driver)
+        clause, first = self.program.clauses[ci], driver
+        if driver < 0:
+            clause, first = _existence(clause), 0
         if self._once.pop(key, None) is not None:
-            found = self._fns[key] = self.plan(ci, driver).fn
+            found = self._fns[key] = (self.plan(ci, driver) if driver >= 0 else
+                                      compile_plan(clause, ci, first, self._big)).fn
             return found
-        found = self._once[key] = interpret_plan(self.program.clauses[ci], ci, driver,
-                                                 self._big).fn
+        found = self._once[key] = interpret_plan(clause, ci, first, self._big).fn
         return found
 
     def _run(self, state: _State, ci: int, driver: int, source: Iterable) -> list:
@@ -447,6 +520,13 @@ def _components(program: Program, head: list[str], names: list[tuple[str, ...]]
                 exits.append(ci)
         out.append(_Component(tuple(preds), tuple(exits), tuple(recs)))
     return tuple(out)
+
+
+def _existence(clause: Clause) -> Clause:
+    """``found :- bound(head args), body``: run on one bound key, it finds whether the body
+    holds for it."""
+    return Clause(Lit(_FOUND, (), Kind.DERIVED),
+                  (Lit(_BOUND, clause.head.args, Kind.DERIVED), *clause.body), clause.rule_id)
 
 
 def compile_program(source: Corpus | Iterable[Rule] | Program,
