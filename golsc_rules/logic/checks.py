@@ -70,8 +70,10 @@ def redundancy(ctx: Context) -> CheckResult:
     start = time.perf_counter()
     g = ctx.ground
     sharing = _shares_heads(g)
-    goals = {r.id: _matters(g, r.id) for r in ctx.rules if r.id in sharing}
-    _met, never, unknown = cover(g.solver, goals)
+    goals = {r.id: _matters(g, r.id) if r.id in sharing else _fires_at_all(g, r.id)
+             for r in ctx.rules}
+    met, never, unknown = cover(g.solver, goals)
+    ctx.fired.update(met)  # a rule that matters fires
     findings, notes = [], []
     for rid, ans in sorted(never.items()):
         if check(g.solver, [assume(g.solver, _fires_at_all(g, rid))]).result != "sat":
@@ -200,8 +202,9 @@ def vacuity(ctx: Context) -> CheckResult:
     scene: its verdict is unbounded."""
     start = time.perf_counter()
     g = ctx.ground
-    fires = {r.id: _fires_at_all(g, r.id) for r in ctx.rules}
-    _met, never, unknown = cover(g.solver, fires)
+    fires = {r.id: _fires_at_all(g, r.id) for r in ctx.rules if r.id not in ctx.fired}
+    met, never, unknown = cover(g.solver, fires)
+    ctx.fired.update(met)
     findings = []
     for rid, ans in sorted(never.items()):
         held = check(g.solver, [assume(g.solver, any_of(g.premises.get(rid, [])))])

@@ -34,6 +34,13 @@ class Classical:
         self._aux_cache: dict[Key, Value] = {}
         self.rule_lit: dict[str, z3.BoolRef] = {}
         self.constraint_lit: dict[str, tuple[Constraint, z3.BoolRef]] = {}
+        self._sub: dict[tuple[str, str], bool] = {}
+
+    def subsort(self, sub: str, sup: str) -> bool:
+        key = (sub, sup)
+        if key not in self._sub:
+            self._sub[key] = self.vocab.is_subsort(sub, sup)
+        return self._sub[key]
 
     def build(self) -> Classical:
         for c in self.program.clauses:
@@ -44,7 +51,9 @@ class Classical:
                 body = self._conj(c.body, env)
                 if body is not False:
                     head = self.atom(c.head.name, tuple(env[a] for a in c.head.args))
-                    self.solver.add(z3.Implies(lit, z3.Implies(body, head)))
+                    parts = [_negate(lit), head] if body is True else \
+                        [_negate(lit), _negate(body), head]
+                    self.solver.add(any_of(parts))
         self._scene_axioms()
         for i, con in enumerate(conclusion_exclusions(self.vocab, derived_heads(self.program))):
             lit = z3.Bool(f"constraint:{i}")
@@ -58,7 +67,7 @@ class Classical:
     # ---- atoms ----------------------------------------------------------------------------
     def fits(self, pred: str, args: tuple[int, ...]) -> bool:
         p = self.vocab.predicates.get(pred)
-        return p is None or all(self.vocab.is_subsort(self.sorts[a], s)
+        return p is None or all(self.subsort(self.sorts[a], s)
                                 for a, s in zip(args, p.sorts))
 
     def atom(self, name: str, args: tuple[int, ...]) -> z3.BoolRef:
@@ -76,7 +85,7 @@ class Classical:
             return self.atom(x.pred, args)
         p = self.vocab.predicates.get(x.pred)
         if p is not None and p.sort_of is not None:
-            return x.kind is Kind.OBSERVABLE and self.vocab.is_subsort(self.sorts[args[0]],
+            return x.kind is Kind.OBSERVABLE and self.subsort(self.sorts[args[0]],
                                                                        p.sort_of)
         if not self.fits(x.pred, args):
             return False
@@ -125,7 +134,7 @@ class Classical:
             if p is None:
                 continue
             sorts = (p.sort_of,) if p.sort_of is not None else p.sorts
-            if any(a == var and not self.vocab.is_subsort(self.sorts[e], s)
+            if any(a == var and not self.subsort(self.sorts[e], s)
                    for a, s in zip(x.args, sorts)):
                 return False
         return True
@@ -155,10 +164,14 @@ def _name(p: object) -> str:
     return pred if modality is None else modality.prefix + pred
 
 
+def _negate(v: z3.BoolRef) -> z3.BoolRef:
+    return z3.BoolRef(z3.Z3_mk_not(v.ctx.ref(), v.as_ast()), v.ctx)
+
+
 def _not(v: Value) -> Value:
     if v is True or v is False:
         return not v
-    return z3.Not(v)
+    return _negate(v)
 
 
 def clause_count(program: Program) -> int:

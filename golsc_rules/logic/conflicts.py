@@ -72,6 +72,7 @@ def candidate_pairs(ctx: Context) -> list[Pair]:
     """Pairs of rules whose head patterns can meet a conclusion constraint with sorts that can
     share an entity (a pair and its mirror under a symmetric constraint are one pair)."""
     heads = _heads(ctx)
+    inhabited = [s for s in ctx.vocab.sorts if s not in empty_sorts(ctx.vocab)]
     out: dict[tuple[str, str, str], Pair] = {}
     for c in conclusion_exclusions(ctx.vocab, derived_heads(ctx.program)):
         symmetric = _symmetric(c)
@@ -79,7 +80,7 @@ def candidate_pairs(ctx: Context) -> list[Pair]:
                                                     heads.get(c.right_name, [])):
             if symmetric and r1 > r2:
                 continue
-            if _sorts_meet(ctx.vocab, c, a1, a2):
+            if _sorts_meet(ctx.vocab, inhabited, c, a1, a2):
                 out.setdefault((str(c), r1, r2), Pair(c, r1, r2))
     return [out[k] for k in sorted(out)]
 
@@ -101,14 +102,13 @@ def _symmetric(c: Constraint) -> bool:
     return c.left_name == c.right_name
 
 
-def _sorts_meet(vocab: Vocabulary, c: Constraint, a1: tuple[str | None, ...],
-                a2: tuple[str | None, ...]) -> bool:
+def _sorts_meet(vocab: Vocabulary, inhabited: list[str], c: Constraint,
+                a1: tuple[str | None, ...], a2: tuple[str | None, ...]) -> bool:
     wanted: dict[str, list[str]] = {}
     for pattern, sorts in ((c.left, a1), (c.right, a2)):
         for var, sort in zip(pattern.args, sorts):
             if sort is not None:
                 wanted.setdefault(var, []).append(sort)
-    inhabited = [s for s in vocab.sorts if s not in empty_sorts(vocab)]
     return all(any(all(vocab.is_subsort(s, w) for w in ws) for s in inhabited)
                for ws in wanted.values())
 

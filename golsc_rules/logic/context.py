@@ -29,6 +29,8 @@ class Context:
         self.vocab = corpus.vocabulary
         self.options = options or Options()
         self.rules: tuple[Rule, ...] = corpus.rules
+        # rules some model of the grounding shows firing, shared by redundancy and vacuity
+        self.fired: set[str] = set()
 
     @cached_property
     def program(self) -> Program:
