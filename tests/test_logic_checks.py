@@ -199,10 +199,55 @@ def test_lint_deep_shows_z50x_codes(tmp_path):
     assert not any(d["code"].startswith("Z") for d in json.loads(plain.stdout))
 
 
-@pytest.mark.slow
 def test_the_bundled_corpus_passes_every_check():
     r = run_cli("prove", "--check", "all", "--format", "json", timeout=120)
     data = json.loads(r.stdout)
     failed = {c["check"]: [f["message"] for f in c["findings"] + c["unknown"]][:5]
               for c in data["checks"] if c["status"] != "passed"}
     assert failed == {} and r.code == 0
+    assert data["passed"] is True and data["rules"] == len(load_corpus()[0].rules)
+    checks = {c["check"]: c for c in data["checks"]}
+    assert list(checks) == ["consistency", "conflicts", "redundancy", "vacuity", "equivalence"]
+    assert checks["conflicts"]["asked"] > 500  # every pair with exclusive conclusions
+    assert "scene of up to 4 entities" in checks["conflicts"]["notes"][0]
+
+
+def test_lint_deep_on_the_bundled_corpus_is_clean():
+    r = run_cli("lint", "--deep", timeout=120)
+    assert r.code == 0, r.output[-2000:]
+
+
+def test_a_narrower_restatement_from_another_section_is_a_note(tmp_path):
+    special = block("TT-012", "forall x, y. Vehicle(x) & TurningLeft(x) & Pedestrian(y) "
+                    "& InPathOf(y, x) -> must Yield(x, y)").replace(
+                        "Right-of-way and intersections > test",
+                        "Pedestrians and crosswalks > turning")
+    result = redundancy(Context(corpus_at(folder(tmp_path, YIELD, special))))
+    assert result.status == "passed"
+    assert result.notes == ("TT-012 restates TT-010 in a narrower case of another handbook "
+                            "section (kept for its citation; not a finding)",)
+
+
+def test_the_witness_replays_through_the_closure_command(tmp_path):
+    root = folder(tmp_path, YIELD, BACK)
+    r = run_cli("prove", "--rules", root, "--check", "conflicts", "--format", "json")
+    witness = json.loads(r.stdout)["checks"][0]["findings"][0]["witness"]
+    scene = tmp_path / "scene.json"
+    scene.write_text(json.dumps(witness), encoding="utf-8")
+    replay = run_cli("closure", "--rules", root, "--facts", scene, "--format", "json")
+    assert replay.code == 0, replay.output
+    atoms = {d["atom"]: d["rule"] for d in json.loads(replay.stdout)}
+    assert atoms == {"MustYield(v1, p1)": "TT-010", "MustYield(p1, v1)": "TT-011"}
+
+
+def test_the_report_is_the_same_run_after_run_but_for_timings(tmp_path):
+    root = folder(tmp_path, YIELD, BACK, STOP, GO)
+
+    def strip(data):
+        if isinstance(data, dict):
+            return {k: strip(v) for k, v in data.items() if k != "seconds"}
+        return [strip(v) for v in data] if isinstance(data, list) else data
+
+    runs = [json.loads(run_cli("prove", "--rules", root, "--format", "json").stdout)
+            for _ in range(2)]
+    assert strip(runs[0]) == strip(runs[1])
