@@ -295,6 +295,24 @@ def test_exceptions_on_demand_keep_the_eager_closure_and_derivations():
         assert not mine._pending
 
 
+def test_a_closure_is_freed_without_the_cycle_collector():
+    import gc
+    import weakref
+
+    corpus, _ = load_corpus()
+    engine = compile_program(corpus)
+    s = random_scene(corpus.vocabulary, engine.program, random.Random(2), 20)
+    gc.disable()
+    try:
+        cl = engine.closure(s)
+        assert cl.atoms() and cl._pending
+        state = weakref.ref(cl._state)
+        del cl
+        assert state() is None
+    finally:
+        gc.enable()
+
+
 def test_the_garbage_collector_is_left_as_it_was():
     import gc
 

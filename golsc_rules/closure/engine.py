@@ -17,6 +17,7 @@ Measured against clingo in bench/bench_closure.py (docs/benchmarks.md).
 from __future__ import annotations
 
 import gc
+import weakref
 from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -89,7 +90,7 @@ class _Component:
 class _State:
     """Relations and lazily built hash indexes; copy-on-write for `Engine.extend`."""
 
-    __slots__ = ("R", "arity", "by_pred", "indexes", "owned")
+    __slots__ = ("R", "__weakref__", "arity", "by_pred", "indexes", "owned")
 
     def __init__(self, relations: Relations, arity: dict[str, int]) -> None:
         self.R = relations
@@ -371,11 +372,13 @@ class Engine:
     def _checker(self, state: _State, aux: str) -> Callable[[Key], bool]:
         memo: dict[Key, bool] = {}
         clauses = self._lazy_clauses[aux]
+        ref = weakref.ref(state)  # the checker lives in the state: no cycle, freed by refcount
 
         def check(key: Key) -> bool:
             found = memo.get(key)
             if found is None:
-                found = memo[key] = any(self._holds(state, ci, key) for ci in clauses)
+                found = memo[key] = any(self._holds(ref(), ci, key)  # type: ignore[arg-type]
+                                        for ci in clauses)
             return found
 
         return check
