@@ -6,7 +6,6 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import pytest
 from conftest import run_cli, write_corpus
 
 from golsc_rules.closure import compile_program
@@ -224,8 +223,9 @@ def test_a_narrower_restatement_from_another_section_is_a_note(tmp_path):
                         "Pedestrians and crosswalks > turning")
     result = redundancy(Context(corpus_at(folder(tmp_path, YIELD, special))))
     assert result.status == "passed"
-    assert result.notes == ("TT-012 restates TT-010 in a narrower case of another handbook "
-                            "section (kept for its citation; not a finding)",)
+    note = ("TT-012 restates TT-010 in a narrower case of another handbook section (kept for "
+            "its citation; not a finding)")
+    assert result.notes == (note,)
 
 
 def test_the_witness_replays_through_the_closure_command(tmp_path):

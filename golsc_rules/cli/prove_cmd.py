@@ -8,7 +8,7 @@ import importlib.util
 import json
 from enum import Enum
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import typer
 
@@ -31,13 +31,13 @@ def register(app: typer.Typer) -> None:
     app.command("prove")(prove)
 
 
-def prove(goal: Annotated[Optional[str], typer.Argument(
+def prove(goal: Annotated[str | None, typer.Argument(
               help="With --facts: the conclusion to prove in the scene, e.g. "
                    "'MustYield(v1, p1)'.", show_default=False)] = None,
-          check: Annotated[Optional[list[str]], typer.Option(
+          check: Annotated[list[str] | None, typer.Option(
               "--check", help="consistency, conflicts, redundancy, vacuity, equivalence or all "
               "(repeatable, comma-separated).", show_default=False)] = None,
-          facts: Annotated[Optional[Path], typer.Option(
+          facts: Annotated[Path | None, typer.Option(
               "--facts", help="A scene file (JSON): prove GOAL in it instead of checking the "
               "corpus.", show_default=False)] = None,
           timeout: Annotated[float, typer.Option(
@@ -73,7 +73,7 @@ def _usage(message: str, help: str = "") -> None:
     raise typer.Exit(EXIT_USAGE)
 
 
-def _checks(given: Optional[list[str]]) -> tuple[str, ...]:
+def _checks(given: list[str] | None) -> tuple[str, ...]:
     names = [n.strip() for v in (given or ["all"]) for n in v.split(",") if n.strip()]
     bad = [n for n in names if n not in (*CHECK_NAMES, "all")]
     if bad:
@@ -81,7 +81,7 @@ def _checks(given: Optional[list[str]]) -> tuple[str, ...]:
     return CHECK_NAMES if "all" in names else tuple(n for n in CHECK_NAMES if n in names)
 
 
-def _corpus(rules: Optional[list[Path]], vocab: Optional[list[Path]]):  # type: ignore[no-untyped-def]
+def _corpus(rules: list[Path] | None, vocab: list[Path] | None):  # type: ignore[no-untyped-def]
     from golsc_rules.ir.corpus import load_corpus
 
     try:
@@ -97,7 +97,7 @@ def _corpus(rules: Optional[list[Path]], vocab: Optional[list[Path]]):  # type: 
     return corpus
 
 
-def _goal(corpus, facts: Path, goal: Optional[str], output_format: str,  # type: ignore[no-untyped-def]
+def _goal(corpus, facts: Path, goal: str | None, output_format: str,  # type: ignore[no-untyped-def]
           timeout: float) -> int:
     if goal is None:
         _usage("--facts needs a GOAL, e.g. golsc-rules prove --facts scene.json "

@@ -20,8 +20,7 @@ from golsc_rules.logic.conflicts import conflicts
 from golsc_rules.logic.context import Context, Options
 from golsc_rules.logic.fol import FolEncoding
 from golsc_rules.logic.ground import Grounding, all_of, any_of
-from golsc_rules.logic.report import CHECKS, CODES, CheckResult, Finding, Report, \
-    timeout_finding
+from golsc_rules.logic.report import CHECKS, CODES, CheckResult, Finding, Report, timeout_finding
 from golsc_rules.logic.solver import Answer, assume, check, cover, minimize_core, new_solver
 from golsc_rules.logic.verdict import SZS, Verdict
 from golsc_rules.syntax.english import parse_english_rule

@@ -13,8 +13,7 @@ from golsc_rules.ir.program import Auxiliary, Clause, Kind, Lit, Program
 from golsc_rules.ir.vocabulary import Vocabulary
 from golsc_rules.logic.ground import Key, all_of, any_of
 from golsc_rules.logic.solver import new_solver
-from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, \
-    empty_sorts
+from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, empty_sorts
 
 Value = z3.BoolRef | bool
 
@@ -159,8 +158,8 @@ class Classical:
 
 
 def _name(p: object) -> str:
-    modality = getattr(p, "modality")
-    pred = getattr(p, "pred")
+    modality = p.modality
+    pred = p.pred
     return pred if modality is None else modality.prefix + pred
 
 

@@ -17,8 +17,7 @@ from golsc_rules.logic.context import Context
 from golsc_rules.logic.ground import Grounding, Key, all_of, any_of
 from golsc_rules.logic.report import CODES, CheckResult, Finding, Witness, timeout_finding
 from golsc_rules.logic.solver import assume, check, cover
-from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, \
-    empty_sorts
+from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, empty_sorts
 from golsc_rules.logic.verdict import SZS, Verdict
 
 
@@ -57,9 +56,12 @@ def conflicts(ctx: Context) -> CheckResult:
                 for n, ans in sorted(unknown.items())]
     return CheckResult("conflicts", len(pairs), tuple(findings), tuple(unknowns),
                        time.perf_counter() - start, _encoding(ctx),
-                       (f"{len(pairs)} pairs of rules with exclusive conclusions; "
-                        f"{len(pairs) - len(met) - len(unknown)} never fire together in a "
-                        f"scene of up to {ctx.options.bound} entities",))
+                       (_note(len(pairs), len(pairs) - len(met) - len(unknown), ctx),))
+
+
+def _note(pairs: int, apart: int, ctx: Context) -> str:
+    return (f"{pairs} pairs of rules with exclusive conclusions; {apart} never fire together "
+            f"in a scene of up to {ctx.options.bound} entities")
 
 
 def _encoding(ctx: Context) -> str:
@@ -202,9 +204,9 @@ def _finding(ctx: Context, goals: _Goals, p: Pair, goal: z3.BoolRef) -> Finding:
         f"rules {p.left} and {p.right} conflict: in the witness scene {who}, which "
         f"`{p.constraint}` forbids", verdict, rules, ctx.spans(rules), witness,
         detail=(("constraint", str(p.constraint)), ("atoms", [la, ra])),
-        help=f"give the lower-priority rule an exception (`unless ...`) naming the condition of "
-             f"the other, or narrow its conditions; replay: save the witness as scene.json and "
-             f"run `golsc-rules closure --facts scene.json`")
+        help="give the lower-priority rule an exception (`unless ...`) naming the condition of "
+             "the other, or narrow its conditions; replay: save the witness as scene.json and "
+             "run `golsc-rules closure --facts scene.json`")
 
 
 def minimal_witness(g: Grounding, goal: z3.BoolRef

@@ -14,10 +14,9 @@ from collections.abc import Iterable, Sequence
 
 import z3
 
-from golsc_rules.ir.program import Auxiliary, Clause, Kind, Lit, Program
+from golsc_rules.ir.program import Auxiliary, Clause, Lit, Program
 from golsc_rules.ir.vocabulary import Pattern, Vocabulary
 from golsc_rules.logic.theory import Constraint, conclusion_exclusions, empty_sorts
-
 
 _ENCODINGS = [0]
 
