@@ -468,3 +468,22 @@ def test_export_command_is_deterministic(to, tmp_path: Path):
 def test_export_help_lists_the_formats():
     out = run_cli("export", "--help")
     assert out.code == 0 and all(f in out.stdout for f in ("asp", "smtlib", "tptp"))
+
+
+def test_entity_names_that_are_not_tptp_lower_words_are_quoted(bundled):
+    corpus, engine = bundled
+    lits = [GroundLiteral(F.Atom(p, ("_car",))) for p in ("Vehicle", "RoadUser", "AtAllWayStop")]
+    scene = Scene((("_car", "vehicle"),), tuple(lits))
+    text = tptp.export(engine.program, corpus.vocabulary, scene)
+    assert "fof(fact_1, axiom, vehicle('_car'))." in text
+    reader = TptpReader(text)
+    solver = z3.Solver()
+    solver.add(*[f for _, _, f in reader.statements()])
+    names = TptpNames(reader)
+    atoms = mentioned(engine.program, scene)
+    values = unique_model(solver, [names.atom(p, a) for p, a in atoms])
+    got = {f"{p}({', '.join(a)})" for (p, a), v in zip(atoms, values.values()) if v}
+    assert "MustStop(_car)" in got and got == closure_atoms(engine, scene, hidden=True)
+    smt = smtlib.export(engine.program, corpus.vocabulary, scene)
+    solver, smt_atoms = smt_ground_derived(smt, scene)
+    assert {a for a, v in unique_model(solver, smt_atoms).items() if v} == got
