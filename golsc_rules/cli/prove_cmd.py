@@ -129,4 +129,4 @@ def _text(report) -> None:  # type: ignore[no-untyped-def]
                    f"{result.seconds:6.2f} s  {result.encoding}")
     word = "passed" if report.passed else ("unknown" if not any(r.findings for r in
                                                                 report.results) else "failed")
-    typer.echo(f"{report.rules} rules: {word} ({report.seconds:.1f} s)")
+    typer.echo(f"{report.rules} rules: {word}")

@@ -45,6 +45,10 @@ class Context:
         g = Grounding(self.vocab, self.program, k=self.options.bound,
                       timeout=self.options.timeout).build()
         limit(g.solver, self.options.timeout, self.options.rlimit)
+        # random phases (seeded, so deterministic) give the covering loops of redundancy and
+        # vacuity models where many rules fire at once: fewer checks (measured 139 -> 87)
+        g.solver.set("phase_selection", 5)
+        g.solver.set("random_seed", 0)
         return g
 
     def span(self, rule_id: str) -> Span | None:
