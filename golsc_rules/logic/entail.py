@@ -100,8 +100,9 @@ class Entailment:
 
 @dataclass(frozen=True)
 class Consequences:
-    """Every derived atom (auxiliaries excluded) Z3 proves in a scene, sorted, and the verdict
-    of the uniqueness check (Theorem: no model differs on a derived atom)."""
+    """The derived atoms (auxiliaries excluded) true in the scene grounding's model, sorted,
+    and the verdict of the uniqueness check: only a Theorem (no model differs on a derived
+    atom) makes them exactly the entailed atoms; Timeout or GaveUp proves nothing."""
 
     verdict: Verdict
     atoms: tuple[tuple[str, tuple[str, ...]], ...]
