@@ -258,15 +258,18 @@ def _interpreted_only(engine):  # type: ignore[no-untyped-def]
     return engine
 
 
-def test_interpreted_plans_keep_the_derivations_of_compiled_ones():
+def test_interpreted_plans_keep_the_derivations_of_compiled_ones(monkeypatch):
+    from golsc_rules.closure import engine as engine_module
+
+    monkeypatch.setattr(engine_module, "INTERPRET", -1)  # the default engine compiles at once
     corpus, _ = load_corpus()
     compiled, interpreted = compile_program(corpus), _interpreted_only(compile_program(corpus))
     rng = random.Random(12)
     for _ in range(40):
         s = random_scene(corpus.vocabulary, compiled.program, rng, rng.randint(2, 30), 3.0)
-        for _ in range(2):  # the second closure runs the compiled plans
-            assert compiled.closure(s).derivations(hidden=True) == \
-                interpreted.closure(s).derivations(hidden=True)
+        assert compiled.closure(s).derivations(hidden=True) == \
+            interpreted.closure(s).derivations(hidden=True)
+    assert compiled._fns and not compiled._once
     pairs = [(i, (i * 7 + 3) % 11) for i in range(11)] + [(4, 4), (2, 9)]
     slow = _interpreted_only(compile_program(_transitive()))
     fast = compile_program(_transitive())

@@ -160,6 +160,7 @@ class _OnDemand(dict):
         return self.check(key)
 
 
+INTERPRET = 32  # driver atoms a plan is interpreted for before it is compiled
 _FOUND, _BOUND = "\x00found", "\x00bound"  # predicates of the existence plans
 
 
@@ -274,7 +275,8 @@ class Engine:
                               for p in self._lazy}
         self._drivers = [tuple((i, ns[i]) for i in pos) for ns, pos in zip(names, self._positive)]
         self._fns: dict[tuple[int, int], ClauseFn] = {}  # compiled plans
-        self._once: dict[tuple[int, int], ClauseFn] = {}  # interpreted, run once so far
+        # interpreted plans, with the driver atoms they have run on so far
+        self._once: dict[tuple[int, int], tuple[ClauseFn, int]] = {}
         self._sorted_preds = {hidden: tuple(sorted(p for p in program.derived
                                                    if hidden or not is_auxiliary(p)))
                               for hidden in (False, True)}
@@ -385,7 +387,7 @@ class Engine:
 
     def _holds(self, state: _State, ci: int, key: Key) -> bool:
         """Whether the body of clause `ci` holds with its head bound to `key`."""
-        fn = self._fns.get((ci, -1)) or self._first_uses(ci, -1)
+        fn = self._fns.get((ci, -1)) or self._first_uses(ci, -1, 1)
         state.R[_FOUND] = {}
         return bool(fn(state.R, state.index, (key,), ci))
 
@@ -406,30 +408,35 @@ class Engine:
             inputs[pred] = {}
         return _State(inputs, self._arity)
 
-    def _fn(self, ci: int, driver: int) -> ClauseFn:
+    def _fn(self, ci: int, driver: int, size: int) -> ClauseFn:
         found = self._fns.get((ci, driver))
-        return found if found is not None else self._first_uses(ci, driver)
+        return found if found is not None else self._first_uses(ci, driver, size)
 
-    def _first_uses(self, ci: int, driver: int) -> ClauseFn:
-        """A plan's first run is interpreted; the second compiles it (compiling takes longer
-        than a small join, and many plans of a program run once per process, or never).
-        Driver -1 is the existence plan of an auxiliary's clause, its head bound."""
+    def _first_uses(self, ci: int, driver: int, size: int) -> ClauseFn:
+        """Small first runs are interpreted; a plan is compiled once it has been driven by
+        `INTERPRET` atoms (Python's compiler takes ~0.1 ms a plan, as long as interpreting a
+        few dozen atoms, and many plans of a program run rarely, or never). Driver -1 is the
+        existence plan of an auxiliary's clause, its head bound."""
         key = (ci, driver)
         clause, first = self.program.clauses[ci], driver
         if driver < 0:
             clause, first = _existence(clause), 0
-        if self._once.pop(key, None) is not None:
+        fn, work = self._once.get(key, (None, 0))
+        if work + size > INTERPRET:
+            self._once.pop(key, None)
             found = self._fns[key] = (self.plan(ci, driver) if driver >= 0 else
                                       compile_plan(clause, ci, first, self._big)).fn
             return found
-        found = self._once[key] = interpret_plan(clause, ci, first, self._big).fn
-        return found
+        if fn is None:
+            fn = interpret_plan(clause, ci, first, self._big).fn
+        self._once[key] = (fn, work + size)
+        return fn
 
     def _run(self, state: _State, ci: int, driver: int, source: Iterable) -> list:
         head = self._head[ci]
         if state.owned is not None:
             state.own(head)
-        new = self._fn(ci, driver)(state.R, state.index, source, ci)
+        new = self._fn(ci, driver, len(source))(state.R, state.index, source, ci)
         if new and head in state.by_pred:
             state.added(head, new)
         return new
