@@ -1,12 +1,14 @@
 """The closure engine: compiled semi-naive forward chaining over the lowered program.
 
 `compile_program(corpus_or_rules)` lowers the rules once (`golsc_rules.ir.program`) and keeps a
-cache of join plans (`closure.plan`: a plan's first run interprets its steps, the second compiles
-it to Python code); `Engine.closure(scene)` computes Cn(scene + rules),
+cache of join plans (`closure.plan`: interpreted from their steps while they have run on few
+atoms, then compiled to Python code); `Engine.closure(scene)` computes Cn(scene + rules),
 the perfect model of the stratified program, component by component in a topological order of
 the dependency graph: a non-recursive component takes one pass over its clauses, a recursive one
 iterates semi-naively (each round joins only from the atoms the previous round added). Negation
-as failure reads exception auxiliaries of lower, completed components. Every derived atom keeps
+as failure reads exception auxiliaries of lower, completed components; since nothing else reads
+them, they are answered on demand for the keys tested, and computed in full only when read
+(hidden atoms, their derivations, `Engine.extend`). Every derived atom keeps
 the first derivation found: its clause and the values of the clause variables (the clause alone
 when the head holds them all), from which
 `Closure.derivation` rebuilds the rule id, the ground premises and the exceptions checked absent.
@@ -418,17 +420,16 @@ class Engine:
         few dozen atoms, and many plans of a program run rarely, or never). Driver -1 is the
         existence plan of an auxiliary's clause, its head bound."""
         key = (ci, driver)
-        clause, first = self.program.clauses[ci], driver
-        if driver < 0:
-            clause, first = _existence(clause), 0
         fn, work = self._once.get(key, (None, 0))
         if work + size > INTERPRET:
             self._once.pop(key, None)
-            found = self._fns[key] = (self.plan(ci, driver) if driver >= 0 else
-                                      compile_plan(clause, ci, first, self._big)).fn
+            found = self._fns[key] = self.plan(ci, driver).fn if driver >= 0 else \
+                compile_plan(_existence(self.program.clauses[ci]), ci, 0, self._big).fn
             return found
         if fn is None:
-            fn = interpret_plan(clause, ci, first, self._big).fn
+            clause = self.program.clauses[ci]
+            fn = interpret_plan(clause, ci, driver, self._big).fn if driver >= 0 else \
+                interpret_plan(_existence(clause), ci, 0, self._big).fn
         self._once[key] = (fn, work + size)
         return fn
 
