@@ -1,4 +1,5 @@
-"""Join plans for one clause, compiled to Python functions with hash-index lookups.
+"""Join plans for one clause, compiled to Python functions with hash-index lookups, or run by
+an interpreter of the same steps (`interpret_plan`: no compiling, slower per atom).
 
 A plan starts from one positive body literal, the *driver*, iterated over a relation or over a
 delta (semi-naive evaluation); each later step binds variables through a hash index on the bound
@@ -9,8 +10,9 @@ literal with the fewest unbound variables, preferring non-sort predicates (they 
 Relations are dicts keyed by the argument value (arity 1), a tuple (arity 2 and more) or ``()``
 (arity 0). A derived relation maps each atom to its derivation ``(clause index, values of the
 clause variables)``, or to the clause index alone when the head holds every clause variable
-(the atom's values are the values; no tuple per atom). An index ``(pred, positions)`` maps the values at those positions (a value,
-or a tuple when there are several) to the list of the values at the other positions.
+(the atom's values are then the values: no tuple per atom). An index ``(pred, positions)`` maps
+the values at those positions (a value, or a tuple when there are several) to the list of the
+values at the other positions.
 """
 
 from __future__ import annotations
