@@ -251,3 +251,32 @@ def test_the_report_is_the_same_run_after_run_but_for_timings(tmp_path):
     runs = [json.loads(run_cli("prove", "--rules", root, "--format", "json").stdout)
             for _ in range(2)]
     assert strip(runs[0]) == strip(runs[1])
+
+
+def test_random_closures_of_the_bundled_corpus_break_no_conclusion_constraint():
+    """The closure engine agrees with the conflicts check: on random scenes that plant rule
+    bodies, no closure holds two atoms a conclusion constraint excludes."""
+    import itertools
+    import random
+
+    from golsc_rules.closure.generate import random_scene
+    from golsc_rules.ir.program import lower
+    from golsc_rules.logic.theory import conclusion_exclusions, derived_heads
+
+    corpus = load_corpus()[0]
+    program = lower(corpus.rules, corpus.vocabulary)
+    constraints = conclusion_exclusions(corpus.vocabulary, derived_heads(program))
+    engine = compile_program(corpus)
+    rng = random.Random(7)
+    for _ in range(600):
+        scene = random_scene(corpus.vocabulary, program, rng, rng.randint(2, 4),
+                             facts_per_entity=4, plant=0.9)
+        atoms = {str(a) for a in engine.closure(scene).atoms()}
+        names = [n for n, _ in scene.entities]
+        for c in constraints:
+            variables = list(dict.fromkeys(c.left.args + c.right.args))
+            for values in itertools.product(names, repeat=len(variables)):
+                env = dict(zip(variables, values))
+                left = f"{c.left_name}({', '.join(env[a] for a in c.left.args)})"
+                right = f"{c.right_name}({', '.join(env[a] for a in c.right.args)})"
+                assert left == right or not (left in atoms and right in atoms), (scene, c)
