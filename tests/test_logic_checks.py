@@ -179,13 +179,28 @@ def test_prove_exit_codes_and_json(tmp_path):
     assert run_cli("prove", "--rules", tmp_path / "missing").code == 2
 
 
-def test_prove_reports_unknown_with_a_tiny_timeout_as_a_failure(tmp_path):
-    root = folder(tmp_path, YIELD, BACK, STOP, GO, OTHER)
-    r = run_cli("prove", "--rules", root, "--check", "conflicts", "--timeout", "0.001",
-                "--bound", "6")
-    assert r.code == 1
-    last = r.stdout.splitlines()[-1]
-    assert "passed" not in last
+def test_prove_reports_unknown_with_a_tiny_timeout_as_a_failure():
+    r = run_cli("prove", "--check", "consistency", "--timeout", "0.001")
+    assert r.code == 1, r.output
+    assert r.stdout.splitlines()[-1].endswith(" rules: unknown")
+    assert "Z506" in r.stdout and "Timeout" in r.stdout
+
+
+def test_prove_facts_without_the_goal_module_is_a_usage_error(tmp_path, monkeypatch):
+    import importlib.util
+
+    from typer.testing import CliRunner
+
+    from golsc_rules.cli.main import app
+
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None
+                        if name == "golsc_rules.cli.prove_goal" else real(name, *a))
+    scene = tmp_path / "scene.json"
+    scene.write_text('{"entities": {"v1": "vehicle"}, "facts": []}', encoding="utf-8")
+    result = CliRunner().invoke(app, ["prove", "--facts", str(scene), "MustStop(v1)"])
+    assert result.exit_code == 2
+    assert "golsc_rules.cli.prove_goal is missing" in result.output
 
 
 def test_lint_deep_shows_z50x_codes(tmp_path):

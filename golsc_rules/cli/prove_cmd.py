@@ -127,6 +127,8 @@ def _text(report) -> None:  # type: ignore[no-untyped-def]
         typer.echo(f"{result.check:<12} {result.status:<8} {result.asked:>5} asked  "
                    f"{len(result.findings)} findings  {len(result.unknown)} unknown  "
                    f"{result.seconds:6.2f} s  {result.encoding}")
+        for note in result.notes:
+            typer.echo(f"  note: {note}")
     word = "passed" if report.passed else ("unknown" if not any(r.findings for r in
                                                                 report.results) else "failed")
     typer.echo(f"{report.rules} rules: {word}")
