@@ -277,8 +277,9 @@ class Engine:
                               for p in self._lazy}
         self._drivers = [tuple((i, ns[i]) for i in pos) for ns, pos in zip(names, self._positive)]
         self._fns: dict[tuple[int, int], ClauseFn] = {}  # compiled plans
-        # interpreted plans, with the driver atoms they have run on so far
-        self._once: dict[tuple[int, int], tuple[ClauseFn, int]] = {}
+        # interpreted plans: the driver atoms they have run on, in which closure (a count)
+        self._once: dict[tuple[int, int], tuple[ClauseFn, int, int]] = {}
+        self._closures = 0
         self._sorted_preds = {hidden: tuple(sorted(p for p in program.derived
                                                    if hidden or not is_auxiliary(p)))
                               for hidden in (False, True)}
@@ -353,6 +354,7 @@ class Engine:
 
     # ---- evaluation ------------------------------------------------------------------------
     def _compute(self, facts: tuple[GroundLiteral | Lit, ...]) -> Closure:
+        self._closures += 1
         with _collector_paused():
             state = self._initial(facts)
             for p in self._lazy:
@@ -415,13 +417,14 @@ class Engine:
         return found if found is not None else self._first_uses(ci, driver, size)
 
     def _first_uses(self, ci: int, driver: int, size: int) -> ClauseFn:
-        """Small first runs are interpreted; a plan is compiled once it has been driven by
-        `INTERPRET` atoms (Python's compiler takes ~0.1 ms a plan, as long as interpreting a
-        few dozen atoms, and many plans of a program run rarely, or never). Driver -1 is the
-        existence plan of an auxiliary's clause, its head bound."""
+        """A plan is interpreted in the first closure that needs it while it has run on at most
+        `INTERPRET` driver atoms, and compiled after that, or in any later closure (Python's
+        compiler takes ~0.1 ms a plan, as long as interpreting a few dozen atoms, and many plans
+        of a program run rarely, or never). Driver -1 is the existence plan of an auxiliary's
+        clause, its head bound."""
         key = (ci, driver)
-        fn, work = self._once.get(key, (None, 0))
-        if work + size > INTERPRET:
+        fn, work, first = self._once.get(key, (None, 0, self._closures))
+        if work + size > INTERPRET or first != self._closures:
             self._once.pop(key, None)
             found = self._fns[key] = self.plan(ci, driver).fn if driver >= 0 else \
                 compile_plan(_existence(self.program.clauses[ci]), ci, 0, self._big).fn
@@ -430,7 +433,7 @@ class Engine:
             clause = self.program.clauses[ci]
             fn = interpret_plan(clause, ci, driver, self._big).fn if driver >= 0 else \
                 interpret_plan(_existence(clause), ci, 0, self._big).fn
-        self._once[key] = (fn, work + size)
+        self._once[key] = (fn, work + size, first)
         return fn
 
     def _run(self, state: _State, ci: int, driver: int, source: Iterable) -> list:
