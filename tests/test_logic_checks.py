@@ -266,6 +266,8 @@ def test_the_report_is_the_same_run_after_run_but_for_timings(tmp_path):
     runs = [json.loads(run_cli("prove", "--rules", root, "--format", "json").stdout)
             for _ in range(2)]
     assert strip(runs[0]) == strip(runs[1])
+    texts = [run_cli("prove", "--rules", root).stdout for _ in range(2)]
+    assert texts[0] == texts[1]  # the text report has no timings: byte for byte
 
 
 def test_random_closures_of_the_bundled_corpus_break_no_conclusion_constraint():

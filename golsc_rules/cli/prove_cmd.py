@@ -126,7 +126,7 @@ def _text(report) -> None:  # type: ignore[no-untyped-def]
     for result in report.results:
         typer.echo(f"{result.check:<12} {result.status:<8} {result.asked:>5} asked  "
                    f"{len(result.findings)} findings  {len(result.unknown)} unknown  "
-                   f"{result.seconds:6.2f} s  {result.encoding}")
+                   f"{result.encoding}")
         for note in result.notes:
             typer.echo(f"  note: {note}")
     word = "passed" if report.passed else ("unknown" if not any(r.findings for r in

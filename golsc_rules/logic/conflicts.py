@@ -60,8 +60,9 @@ def conflicts(ctx: Context) -> CheckResult:
 
 
 def _note(pairs: int, apart: int, ctx: Context) -> str:
-    return (f"{pairs} pairs of rules with exclusive conclusions; {apart} never fire together "
-            f"in a scene of up to {ctx.options.bound} entities")
+    word = "pair" if pairs == 1 else "pairs"
+    return (f"{pairs} {word} of rules with exclusive conclusions; {apart} never fire "
+            f"together in a scene of up to {ctx.options.bound} entities")
 
 
 def _encoding(ctx: Context) -> str:
