@@ -273,8 +273,10 @@ class Engine:
         # exception auxiliaries only ever tested with `not`: computed for the keys tested only
         self._lazy = frozenset(p for p in program.derived
                                if is_auxiliary(p) and p not in positive)
-        self._lazy_clauses = {p: tuple(i for i, h in enumerate(self._head) if h == p)
-                              for p in self._lazy}
+        self._lazy_clauses: dict[str, list[int]] = {p: [] for p in self._lazy}
+        for i, h in enumerate(self._head):
+            if h in self._lazy:
+                self._lazy_clauses[h].append(i)
         self._drivers = [tuple((i, ns[i]) for i in pos) for ns, pos in zip(names, self._positive)]
         self._fns: dict[tuple[int, int], ClauseFn] = {}  # compiled plans
         # interpreted plans: the driver atoms they have run on, in which closure (a count)
