@@ -54,9 +54,21 @@ def conflicts(ctx: Context) -> CheckResult:
                                 (by_name[n].left, by_name[n].right),
                                 ctx.spans((by_name[n].left, by_name[n].right)))
                 for n, ans in sorted(unknown.items())]
+    if first is not None and first.result == "sat" and not met and not unknown:
+        unknowns.append(_unexplained(ctx, first.seconds))  # never read as passed
     return CheckResult("conflicts", len(pairs), tuple(findings), tuple(unknowns),
                        time.perf_counter() - start, _encoding(ctx),
                        (_note(len(pairs), len(pairs) - len(met) - len(unknown), ctx),))
+
+
+def _unexplained(ctx: Context, seconds: float) -> Finding:
+    """A constraint breaks in some scene, yet no candidate pair fires together (a gap in the
+    pair enumeration): an unknown, so the check does not pass."""
+    return Finding("conflicts", CODES["timeout"], "conflicts: a conclusion constraint breaks in "
+                   f"a scene of up to {ctx.options.bound} entities, but no pair of rules "
+                   "accounts for it; the answer is unknown",
+                   Verdict(SZS.GAVE_UP, ctx.options.bound, seconds, "unexplained violation"),
+                   (), (), help="please report this with the corpus")
 
 
 def _note(pairs: int, apart: int, ctx: Context) -> str:
