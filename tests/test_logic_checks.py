@@ -51,6 +51,17 @@ def test_an_inconsistent_set_gives_its_minimal_core(tmp_path):
     assert dict(f.detail)["constraints"] == ["exclusive must Stop(x), must Proceed(x)"]
 
 
+def test_consistency_reads_an_exception_classically(tmp_path):
+    """`unless E` reads `~E`: a world where every vehicle is stopped escapes the clash."""
+    go_unless = block("TT-002", "forall x. Vehicle(x) -> must Proceed(x) unless Stopped(x)")
+    result = consistency(Context(corpus_at(folder(tmp_path, STOP, go_unless))))
+    assert result.status == "passed"
+    go_always = block("TT-002", "forall x. Vehicle(x) & (Stopped(x) | ~Stopped(x)) "
+                      "-> must Proceed(x)")
+    result = consistency(Context(corpus_at(folder(tmp_path / "b", STOP, go_always))))
+    assert result.status == "passed"  # a fact nobody reports is neither true nor false
+
+
 def test_a_consistent_set_passes(tmp_path):
     result = consistency(Context(corpus_at(folder(tmp_path, STOP, OTHER))))
     assert result.status == "passed" and result.findings == ()
