@@ -113,6 +113,18 @@ def test_a_redundant_rule_is_named_with_the_rule_that_covers_it(tmp_path):
     assert f.verdict.status is SZS.THEOREM and f.verdict.bound == 4
 
 
+def test_a_rule_covered_by_two_rules_together_names_both(tmp_path):
+    left = block("TT-013", "forall x, y. Vehicle(x) & TurningLeft(x) & InPathOf(y, x) "
+                 "-> must Yield(x, y)")
+    stopped = block("TT-014", "forall x, y. Vehicle(x) & Stopped(x) & InPathOf(y, x) "
+                    "-> must Yield(x, y)")
+    both = block("TT-015", "forall x, y. Vehicle(x) & (TurningLeft(x) | Stopped(x)) "
+                 "& CanSee(x, y) & InPathOf(y, x) -> must Yield(x, y)")
+    result = redundancy(Context(corpus_at(folder(tmp_path, left, stopped, both))))
+    assert [(f.rules, dict(f.detail)["entailed_by"]) for f in result.findings] == \
+        [(("TT-015", "TT-013", "TT-014"), ["TT-013", "TT-014"])]
+
+
 def test_a_rule_kept_by_its_own_case_is_not_redundant(tmp_path):
     other = block("TT-012", "forall x, y. Vehicle(x) & TurningLeft(x) & InPathOf(y, x) "
                   "-> must Yield(x, y)")
