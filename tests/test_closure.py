@@ -298,6 +298,54 @@ def test_exceptions_on_demand_keep_the_eager_closure_and_derivations():
         assert not mine._pending
 
 
+def _shapes() -> list[Rule]:
+    """Recursion, an exception with a local variable, repeated variables, a 0-ary premise."""
+    must, cite = F.Modality.MUST, Citation("t")
+
+    def rule(rid: str, vs: tuple[str, ...], body: F.Formula, head: F.Atom,
+             unless: F.Formula | None = None) -> Rule:
+        return Rule(rid, rid, cite, RuleLogic(vs, body, (F.Modal(must, head),), unless), ())
+
+    reach = F.Modal(must, F.Atom("Reach", ("x", "y")))
+    return [
+        rule("SH-001", ("x", "y"), F.Atom("Edge", ("x", "y")), F.Atom("Reach", ("x", "y"))),
+        rule("SH-002", ("x", "y"), F.Exists("z", F.And((F.Modal(must, F.Atom(
+            "Reach", ("x", "z"))), F.Atom("Edge", ("z", "y"))))), F.Atom("Reach", ("x", "y")),
+            F.Atom("Blocked", ("y",))),
+        rule("SH-003", ("x",), F.Modal(must, F.Atom("Reach", ("x", "x"))), F.Atom("Loop", ("x",))),
+        rule("SH-004", ("x",), F.And((F.Atom("Edge", ("x", "x")), F.Atom("Night", ()))),
+             F.Atom("Stop", ("x",))),
+        rule("SH-005", ("x", "y"), F.And((reach, F.Atom("Edge", ("y", "x")),
+                                          F.Atom("Tag", ("y", "y", "x")))),
+             F.Atom("Mark", ("x", "y")),
+             F.Exists("z", F.And((F.Atom("Edge", ("x", "z")), F.Atom("Blocked", ("z",)))))),
+    ]
+
+
+def test_interpreted_and_compiled_plans_agree_on_every_plan_shape(monkeypatch):
+    from golsc_rules.closure import engine as engine_module
+
+    rng = random.Random(5)
+    seen: set[str] = set()
+    for _ in range(40):
+        n = rng.randint(2, 7)
+        lits = [GroundLiteral(F.Atom("Edge", (f"n{rng.randrange(n)}", f"n{rng.randrange(n)}")))
+                for _ in range(rng.randint(1, 3 * n))]
+        lits += [GroundLiteral(F.Atom("Blocked", (f"n{rng.randrange(n)}",)))]
+        lits += [GroundLiteral(F.Atom("Tag", (f"n{a}", f"n{a}", f"n{rng.randrange(n)}")))
+                 for a in range(n)]
+        lits += [GroundLiteral(F.Atom("Night", ()))] if rng.random() < 0.7 else []
+        out = []
+        for limit in (10**9, -1):  # everything interpreted; everything compiled
+            monkeypatch.setattr(engine_module, "INTERPRET", limit)
+            engine = compile_program(_shapes())
+            out.append(engine.closure(lits).derivations(hidden=True))
+            assert bool(engine._once) == (limit > 0) and bool(engine._fns) == (limit < 0)
+        assert out[0] == out[1]
+        seen.update(d.rule_id + ("/exception" if d.atom.hidden else "") for d in out[0])
+    assert seen >= {"SH-001", "SH-002", "SH-003", "SH-004", "SH-005", "SH-005/exception"}
+
+
 def test_a_closure_is_freed_without_the_cycle_collector():
     import gc
     import weakref
