@@ -153,7 +153,7 @@ def measure(w: Workload, engine: Engine, n: int, dense: bool, repeat: int) -> Ro
     text, names = clingo_text(w, scene)
     gc.collect()
     gc.freeze()  # what the process holds is not the contenders' garbage (see the docstring)
-    mine = ours(engine, scene)  # plans built: warm from here on
+    mine = ours(engine, scene)  # the plans it needs are made; compiled from the next run on
     theirs = as_atoms(clingo_model(text), names)
     same = our_atoms(mine) == theirs
     times: dict[str, list[float]] = {"ow": [], "oc": [], "cw": [], "cc": []}
