@@ -67,3 +67,17 @@ def test_the_second_command_is_the_ci_test_command():
 def test_the_ci_script_installs_the_test_extra():
     assert "'.[test]'" in CI or '".[test]"' in CI
     assert "'.[test]'" in quick_start()[0]
+
+
+def test_relative_links_in_readme_and_docs_resolve():
+    """Every [text](path) link between our markdown files points at a file that exists."""
+    link = re.compile(r"\]\(([^)#\s]+)(#[^)]*)?\)")
+    files = [REPO / "README.md", *sorted((REPO / "docs").rglob("*.md"))]
+    broken = []
+    for md in files:
+        for target, _ in link.findall(md.read_text(encoding="utf-8")):
+            if "://" in target:
+                continue
+            if not (md.parent / target).exists():
+                broken.append(f"{md.relative_to(REPO)} -> {target}")
+    assert not broken, broken
