@@ -6,7 +6,9 @@ from pathlib import Path
 
 import pytest
 
+import lowering_reference as reference
 from conftest import VOCAB_TEXT, raised, write_corpus
+from golsc_rules.closure.generate import workload_rules, workload_vocabulary
 from golsc_rules.errors import Severity, Span
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.corpus import Corpus, load_corpus
@@ -198,3 +200,56 @@ def test_bundled_corpus_lowers():
         bound = {a for lit in clause.body if not lit.naf for a in lit.args}
         assert set(clause.head.args) <= bound
         assert all(set(lit.args) <= bound for lit in clause.body if lit.naf)
+
+
+# ---- the optimised lowering gives the reference program, exactly ----------------------------
+def _everything(program) -> tuple:
+    """The program with what `==` leaves out (spans) and the literals' fields spelled out."""
+    def lit(x: Lit) -> tuple:
+        return (x.pred, x.args, x.kind, x.naf, x.span)
+
+    return (tuple((lit(c.head), tuple(map(lit, c.body)), c.rule_id, c.span)
+                  for c in program.clauses),
+            program.strata, program.components,
+            tuple((a.name, a.rule_id, a.args, tuple(tuple(map(lit, d)) for d in a.disjuncts))
+                  for a in program.auxiliaries))
+
+
+def _same_as_reference(rules, vocab) -> None:
+    new, old = lower(rules, vocab), reference.lower(rules, vocab)
+    assert new == old
+    assert _everything(new) == _everything(old)
+
+
+def test_lowering_the_corpus_gives_the_reference_program():
+    corpus, _ = load_corpus()
+    _same_as_reference(corpus.rules, corpus.vocabulary)
+    _same_as_reference(corpus.rules, None)
+    # a rule id used twice: the second one's auxiliaries get the next free numbers
+    _same_as_reference(corpus.rules + corpus.rules[:20], corpus.vocabulary)
+
+
+@pytest.mark.parametrize("seed,depth", [(0, 5), (0, 3), (1, 4), (2, 2)])
+def test_lowering_generated_workloads_gives_the_reference_program(seed, depth):
+    vocab = workload_vocabulary()
+    _same_as_reference(workload_rules(vocab, seed=seed, depth=depth), vocab)
+
+
+def test_lowering_twice_gives_equal_programs_with_the_same_spans():
+    corpus, _ = load_corpus()
+    first = lower(corpus.rules, corpus.vocabulary)
+    assert _everything(lower(corpus.rules, corpus.vocabulary)) == _everything(first)
+
+
+def test_lowering_errors_are_the_reference_errors(corpus_of):
+    c = corpus_of(("TT-001", "forall x. Stopped(x) -> must Stop(x)"))
+    bad = [Rule("TT-9", "t", Citation("Right-of-way and intersections > t"),
+                RuleLogic(("x",), F.Not(F.Exists("y", F.Atom("InPathOf", ("y", "x")))),
+                          (F.Modal(F.Modality.MUST, F.Atom("Stop", ("x",))),))),
+           Rule("TT-8", "t", Citation("Right-of-way and intersections > t"),
+                RuleLogic(("x", "y"), F.Atom("Stopped", ("x",)),
+                          (F.Modal(F.Modality.MUST, F.Atom("Yield", ("x", "y"))),)))]
+    for rules in ([*c.rules, *bad], bad[1:]):
+        new, old = raised(lower, rules, None), raised(reference.lower, rules, None)
+        assert [(d.code, d.message, d.span) for d in new] == \
+            [(d.code, d.message, d.span) for d in old]
