@@ -7,17 +7,21 @@ import random
 from pathlib import Path
 
 import pytest
-
 from conftest import run_cli
+from graphs import random_graph, reach_rules
+
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import (
-    random_scene, workload_rules, workload_scene, workload_vocabulary)
+    random_scene,
+    workload_rules,
+    workload_scene,
+    workload_vocabulary,
+)
 from golsc_rules.export import asp
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.program import Program
-from golsc_rules.ir.rules import Citation, Rule, RuleLogic
 from golsc_rules.ir.scene import Scene
 
 clingo = pytest.importorskip("clingo")
@@ -97,25 +101,12 @@ def test_generated_workload_agrees_with_clingo():
 
 
 def test_recursive_program_agrees_with_clingo():
-    must = F.Modality.MUST
-    reach = F.Modal(must, F.Atom("Reach", ("x", "y")))
-    rules = [
-        Rule("TC-001", "edge", Citation("t"), RuleLogic(("x", "y"), F.Atom("Edge", ("x", "y")),
-                                                       (reach,)), ()),
-        Rule("TC-002", "chain", Citation("t"), RuleLogic(("x", "y"), F.Exists("z", F.And((
-            F.Modal(must, F.Atom("Reach", ("x", "z"))), F.Atom("Edge", ("z", "y"))))), (reach,),
-            F.Atom("Blocked", ("y",))), ()),
-        Rule("TC-003", "cut", Citation("t"), RuleLogic(("x",), F.Modal(must, F.Atom(
-            "Reach", ("x", "x"))), (F.Modal(must, F.Atom("Loop", ("x",))),)), ())]
-    engine = compile_program(rules)
+    engine = compile_program(reach_rules())
     program: Program = engine.program
     names = asp.names(program)
     rng = random.Random(11)
     for _ in range(40):
-        n = rng.randint(2, 9)
-        lits = [GroundLiteral(F.Atom("Edge", (f"n{rng.randrange(n)}", f"n{rng.randrange(n)}")))
-                for _ in range(rng.randint(1, 2 * n))]
-        lits += [GroundLiteral(F.Atom("Blocked", (f"n{rng.randrange(n)}",)))]
+        lits = random_graph(rng, 9).facts
         assert ours(engine, lits) == clingo_closure(asp.program_text(program, names),
                                                     asp.facts_text(lits, names), names)
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import random
 
 import pytest
+from graphs import random_graph, reach_rules
 
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import (
@@ -15,12 +16,9 @@ from golsc_rules.closure.generate import (
     workload_scene,
     workload_vocabulary,
 )
-from golsc_rules.ir import formula as F
 from golsc_rules.ir.cases import load_cases
 from golsc_rules.ir.corpus import load_corpus
-from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.program import Program
-from golsc_rules.ir.rules import Citation, Rule, RuleLogic
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
 from golsc_rules.logic.entail import consequences
@@ -90,34 +88,14 @@ def test_generated_workload_agrees():
     assert total > 50
 
 
-def reach_rules() -> list[Rule]:
-    """Reachability with an exception: positive recursion, and `not` over a recursive atom."""
-    must = F.Modality.MUST
-    reach = F.Modal(must, F.Atom("Reach", ("x", "y")))
-    return [
-        Rule("TC-001", "edge", Citation("t"), RuleLogic(("x", "y"), F.Atom("Edge", ("x", "y")),
-                                                       (reach,)), ()),
-        Rule("TC-002", "chain", Citation("t"), RuleLogic(("x", "y"), F.Exists("z", F.And((
-            F.Modal(must, F.Atom("Reach", ("x", "z"))), F.Atom("Edge", ("z", "y"))))), (reach,),
-            F.Atom("Blocked", ("y",))), ()),
-        Rule("TC-003", "cut", Citation("t"), RuleLogic(("x",), F.Modal(must, F.Atom(
-            "Reach", ("x", "x"))), (F.Modal(must, F.Atom("Loop", ("x",))),)), ()),
-        Rule("TC-004", "free", Citation("t"), RuleLogic(("x",), F.Atom("Edge", ("x", "x")), (
-            F.Modal(must, F.Atom("Free", ("x",))),), F.Modal(must, F.Atom("Loop", ("x",)))), ())]
-
-
 def test_recursive_program_agrees_on_random_graphs():
-    engine = compile_program(reach_rules())
+    engine = compile_program(reach_rules(free=True))
     program: Program = engine.program
     assert any(len(c) > 1 or c[0] == "MustReach" for c in program.components)
     vocab = Vocabulary({}, {}, frozenset(), ())
     rng = random.Random(11)
     total = 0
     for _ in range(60):
-        n = rng.randint(2, 9)
-        lits = [GroundLiteral(F.Atom("Edge", (f"n{rng.randrange(n)}", f"n{rng.randrange(n)}")))
-                for _ in range(rng.randint(1, 2 * n))]
-        lits += [GroundLiteral(F.Atom("Blocked", (f"n{rng.randrange(n)}",)))]
-        scene = Scene(tuple((f"n{i}", "node") for i in range(n)), tuple(dict.fromkeys(lits)))
+        scene = random_graph(rng, 9)
         total += agree(vocab, engine, scene)
     assert total > 200

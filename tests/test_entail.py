@@ -9,6 +9,7 @@ from pathlib import Path
 
 import pytest
 from conftest import run_cli
+from graphs import reach_rules
 
 from golsc_rules.cli.prove_goal import render_text, run_goal
 from golsc_rules.closure import compile_program
@@ -17,7 +18,6 @@ from golsc_rules.ir import formula as F
 from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.program import lower
-from golsc_rules.ir.rules import Citation, Rule, RuleLogic
 from golsc_rules.ir.scene import Scene
 from golsc_rules.logic.entail import entail
 from golsc_rules.logic.verdict import SZS
@@ -95,13 +95,7 @@ def test_text_proof_lists_rules_facts_and_absent_exceptions(corpus, capsys, tmp_
 
 def test_recursive_rules_give_a_well_founded_proof():
     must = F.Modality.MUST
-    reach = F.Modal(must, F.Atom("Reach", ("x", "y")))
-    rules = [
-        Rule("TC-001", "edge", Citation("t"), RuleLogic(("x", "y"), F.Atom("Edge", ("x", "y")),
-                                                       (reach,)), ()),
-        Rule("TC-002", "chain", Citation("t"), RuleLogic(("x", "y"), F.Exists("z", F.And((
-            F.Modal(must, F.Atom("Reach", ("x", "z"))), F.Atom("Edge", ("z", "y"))))),
-            (reach,)), ())]
+    rules = reach_rules(blocked=False, loop=False)
     from golsc_rules.ir.vocabulary import Vocabulary
 
     program = lower(rules)

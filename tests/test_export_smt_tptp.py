@@ -23,6 +23,7 @@ from pathlib import Path
 import pytest
 import z3
 from conftest import run_cli
+from graphs import random_graph, reach_rules
 
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import random_scene
@@ -32,7 +33,6 @@ from golsc_rules.ir import formula as F
 from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.program import Kind, Program
-from golsc_rules.ir.rules import Citation, Rule, RuleLogic
 from golsc_rules.ir.scene import Scene
 
 Atom = tuple[str, tuple[str, ...]]
@@ -409,17 +409,7 @@ def test_tptp_tokenizer_rejects_what_is_not_tptp():
 
 # ---- recursion: the unrolled ground completion ------------------------------------------------
 def reach_program() -> Program:
-    must = F.Modality.MUST
-    reach = F.Modal(must, F.Atom("Reach", ("x", "y")))
-    rules = [
-        Rule("TC-001", "edge", Citation("t"), RuleLogic(("x", "y"), F.Atom("Edge", ("x", "y")),
-                                                       (reach,)), ()),
-        Rule("TC-002", "chain", Citation("t"), RuleLogic(("x", "y"), F.Exists("z", F.And((
-            F.Modal(must, F.Atom("Reach", ("x", "z"))), F.Atom("Edge", ("z", "y"))))), (reach,),
-            F.Atom("Blocked", ("y",))), ()),
-        Rule("TC-003", "cut", Citation("t"), RuleLogic(("x",), F.Modal(must, F.Atom(
-            "Reach", ("x", "x"))), (F.Modal(must, F.Atom("Loop", ("x",))),)), ())]
-    return compile_program(rules).program
+    return compile_program(reach_rules()).program
 
 
 def test_recursive_rules_exported_unrolled_agree_with_the_closure():
@@ -428,11 +418,7 @@ def test_recursive_rules_exported_unrolled_agree_with_the_closure():
     rng = random.Random(4)
     total = 0
     for _ in range(25):
-        n = rng.randint(2, 6)
-        lits = [GroundLiteral(F.Atom("Edge", (f"n{rng.randrange(n)}", f"n{rng.randrange(n)}")))
-                for _ in range(rng.randint(1, 2 * n))]
-        lits += [GroundLiteral(F.Atom("Blocked", (f"n{rng.randrange(n)}",)))]
-        scene = Scene(tuple((f"n{i}", "node") for i in range(n)), tuple(dict.fromkeys(lits)))
+        scene = random_graph(rng, 6)
         expected = closure_atoms(engine, scene, hidden=True)
         solver, atoms = smt_ground_derived(smtlib.export(program, None, scene), scene)
         values = unique_model(solver, atoms)
