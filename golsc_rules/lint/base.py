@@ -32,3 +32,16 @@ class LintRule:
     @classmethod
     def make(cls, message: str, span: object, help: str = "") -> Diagnostic:
         return Diagnostic(cls.code, cls.severity, message, span, help)  # type: ignore[arg-type]
+
+
+class DeepLintRule(LintRule):
+    """A `lint --deep` rule: its findings come from the Z3 checks of `golsc-rules prove`, run
+    once per corpus for every deep code."""
+
+    deep = True
+
+    def check(self, corpus: Corpus) -> Iterable[Diagnostic]:
+        from golsc_rules.logic.report import deep_diagnostics
+
+        for message, span, help in deep_diagnostics(corpus, self.code):
+            yield self.make(message, span, help)

@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-
-from golsc_rules.errors import Diagnostic, Severity
-from golsc_rules.ir.corpus import Corpus
-from golsc_rules.lint.base import LintRule
+from golsc_rules.errors import Severity
+from golsc_rules.lint.base import DeepLintRule
 
 
-class RedundantRule(LintRule):
+class RedundantRule(DeepLintRule):
     """A rule concludes nothing the other rules do not.
 
     ## What it catches
@@ -35,10 +32,3 @@ class RedundantRule(LintRule):
     code = "Z503"
     name = "redundant-rule"
     severity = Severity.WARNING
-    deep = True
-
-    def check(self, corpus: Corpus) -> Iterable[Diagnostic]:
-        from golsc_rules.logic.report import deep_diagnostics
-
-        for message, span, help in deep_diagnostics(corpus, self.code):
-            yield self.make(message, span, help)

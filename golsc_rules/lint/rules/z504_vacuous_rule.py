@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-
-from golsc_rules.errors import Diagnostic, Severity
-from golsc_rules.ir.corpus import Corpus
-from golsc_rules.lint.base import LintRule
+from golsc_rules.errors import Severity
+from golsc_rules.lint.base import DeepLintRule
 
 
-class VacuousRule(LintRule):
+class VacuousRule(DeepLintRule):
     """A rule that can never fire.
 
     ## What it catches
@@ -32,10 +29,3 @@ class VacuousRule(LintRule):
     code = "Z504"
     name = "vacuous-rule"
     severity = Severity.WARNING
-    deep = True
-
-    def check(self, corpus: Corpus) -> Iterable[Diagnostic]:
-        from golsc_rules.logic.report import deep_diagnostics
-
-        for message, span, help in deep_diagnostics(corpus, self.code):
-            yield self.make(message, span, help)

@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-
-from golsc_rules.errors import Diagnostic, Severity
-from golsc_rules.ir.corpus import Corpus
-from golsc_rules.lint.base import LintRule
+from golsc_rules.errors import Severity
+from golsc_rules.lint.base import DeepLintRule
 
 
-class EnglishFolNotEquivalent(LintRule):
+class EnglishFolNotEquivalent(DeepLintRule):
     """The English and FOL forms of a rule are not equivalent.
 
     ## What it catches
@@ -33,10 +30,3 @@ class EnglishFolNotEquivalent(LintRule):
     code = "Z505"
     name = "english-fol-not-equivalent"
     severity = Severity.ERROR
-    deep = True
-
-    def check(self, corpus: Corpus) -> Iterable[Diagnostic]:
-        from golsc_rules.logic.report import deep_diagnostics
-
-        for message, span, help in deep_diagnostics(corpus, self.code):
-            yield self.make(message, span, help)

@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
-
-from golsc_rules.errors import Diagnostic, Severity
-from golsc_rules.ir.corpus import Corpus
-from golsc_rules.lint.base import LintRule
+from golsc_rules.errors import Severity
+from golsc_rules.lint.base import DeepLintRule
 
 
-class CheckUnknown(LintRule):
+class CheckUnknown(DeepLintRule):
     """A Z3 check gave no answer.
 
     ## What it catches
@@ -30,10 +27,3 @@ class CheckUnknown(LintRule):
     code = "Z506"
     name = "check-unknown"
     severity = Severity.WARNING
-    deep = True
-
-    def check(self, corpus: Corpus) -> Iterable[Diagnostic]:
-        from golsc_rules.logic.report import deep_diagnostics
-
-        for message, span, help in deep_diagnostics(corpus, self.code):
-            yield self.make(message, span, help)
