@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
-
 import lowering_reference as reference
+import pytest
 from conftest import VOCAB_TEXT, raised, write_corpus
+
 from golsc_rules.closure.generate import workload_rules, workload_vocabulary
 from golsc_rules.errors import Severity, Span
 from golsc_rules.ir import formula as F

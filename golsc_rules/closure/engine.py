@@ -256,28 +256,19 @@ class Engine:
         self.vocab = vocab
         self._big = frozenset(vocab.sort_predicate(s) for s in vocab.sorts) if vocab else ()
         self._plans: dict[tuple[int, int], Plan] = {}
-        clauses = program.clauses
-        self._head = [c.head.name for c in clauses]
-        names = [tuple(b.name for b in c.body) for c in clauses]  # `Lit.name` is computed
-        self._arity = _arities(program, self._head, names)
-        self._components = _components(program, self._head, names)
-        self._positive = [tuple(i for i, b in enumerate(c.body) if not b.naf) for c in clauses]
-        self._needs = [tuple(dict.fromkeys(ns[i] for i in pos))
-                       for ns, pos in zip(names, self._positive)]
-        self._inputs = frozenset(n for c, ns in zip(clauses, names)
-                                 for b, n in zip(c.body, ns) if b.kind is not Kind.DERIVED)
-        self._naf = frozenset(n for c, ns in zip(clauses, names)
-                              for b, n in zip(c.body, ns) if b.naf)
+        t = _scan(program.clauses)
+        self._head, self._positive, self._needs, self._drivers = \
+            t.head, t.positive, t.needs, t.drivers
+        self._arity, self._inputs, self._naf = t.arity, t.inputs, t.naf
+        self._components = _components(program, t.head, t.names)
         self._derived = frozenset(program.derived)
-        positive = {n for ns, pos in zip(names, self._positive) for n in (ns[i] for i in pos)}
         # exception auxiliaries only ever tested with `not`: computed for the keys tested only
         self._lazy = frozenset(p for p in program.derived
-                               if is_auxiliary(p) and p not in positive)
+                               if is_auxiliary(p) and p not in t.driving)
         self._lazy_clauses: dict[str, list[int]] = {p: [] for p in self._lazy}
         for i, h in enumerate(self._head):
             if h in self._lazy:
                 self._lazy_clauses[h].append(i)
-        self._drivers = [tuple((i, ns[i]) for i in pos) for ns, pos in zip(names, self._positive)]
         self._fns: dict[tuple[int, int], ClauseFn] = {}  # compiled plans
         # interpreted plans: the driver atoms they have run on, in which closure (a count)
         self._once: dict[tuple[int, int], tuple[ClauseFn, int, int]] = {}
@@ -508,34 +499,68 @@ class Engine:
         return any(p in self._naf for p in fresh)
 
 
-def _arities(program: Program, head: list[str], names: list[tuple[str, ...]]
-              ) -> dict[str, int]:
-    out: dict[str, int] = {}
-    for c, h, ns in zip(program.clauses, head, names):
-        out.setdefault(h, len(c.head.args))
-        for lit, n in zip(c.body, ns):
-            out.setdefault(n, len(lit.args))
-    return out
+@dataclass(frozen=True)
+class _Tables:
+    """What the engine reads of each clause, by clause index, found in one pass."""
+
+    head: list[str]  # the head's predicate name
+    names: list[tuple[str, ...]]  # the body literals' predicate names (`Lit.name`)
+    positive: list[tuple[int, ...]]  # positions of the positive body literals
+    needs: list[tuple[str, ...]]  # their predicates, each once
+    drivers: list[tuple[tuple[int, str], ...]]  # (position, predicate) of each
+    arity: dict[str, int]
+    inputs: frozenset[str]  # scene predicates read
+    naf: frozenset[str]  # predicates tested with `not`
+    driving: frozenset[str]  # predicates of positive body literals
+
+
+def _scan(clauses: tuple[Clause, ...]) -> _Tables:
+    reported_false, derived = Kind.REPORTED_FALSE, Kind.DERIVED
+    t = _Tables([], [], [], [], [], {}, frozenset(), frozenset(), frozenset())
+    inputs: set[str] = set()
+    naf: set[str] = set()
+    driving: set[str] = set()
+    arity = t.arity
+    for c in clauses:
+        h = c.head
+        t.head.append("~" + h.pred if h.kind is reported_false else h.pred)
+        arity.setdefault(t.head[-1], len(h.args))
+        ns, pos = [], []
+        for i, b in enumerate(c.body):
+            n = "~" + b.pred if b.kind is reported_false else b.pred  # `Lit.name`, inlined
+            ns.append(n)
+            arity.setdefault(n, len(b.args))
+            if b.kind is not derived:
+                inputs.add(n)
+            if b.naf:
+                naf.add(n)
+            else:
+                pos.append(i)
+        t.names.append(tuple(ns))
+        t.positive.append(tuple(pos))
+        t.drivers.append(tuple((i, ns[i]) for i in pos))
+        t.needs.append(tuple(dict.fromkeys(ns[i] for i in pos)))
+        driving.update(ns[i] for i in pos)
+    return _Tables(t.head, t.names, t.positive, t.needs, t.drivers, arity, frozenset(inputs),
+                   frozenset(naf), frozenset(driving))
 
 
 def _components(program: Program, head: list[str], names: list[tuple[str, ...]]
                 ) -> tuple[_Component, ...]:
-    heads: dict[str, list[int]] = {}
-    for i, h in enumerate(head):
-        heads.setdefault(h, []).append(i)
-    out = []
-    for preds in program.components:
-        members = set(preds)
-        exits, recs = [], []
-        for ci in sorted(i for p in preds for i in heads.get(p, [])):
-            body, ns = program.clauses[ci].body, names[ci]
-            inside = tuple(j for j, b in enumerate(body) if not b.naf and ns[j] in members)
-            if inside:
-                recs.append((ci, inside))
-            else:
-                exits.append(ci)
-        out.append(_Component(tuple(preds), tuple(exits), tuple(recs)))
-    return tuple(out)
+    comp_of = {p: k for k, preds in enumerate(program.components) for p in preds}
+    exits: list[list[int]] = [[] for _ in program.components]
+    recs: list[list[tuple[int, tuple[int, ...]]]] = [[] for _ in program.components]
+    for ci, (h, c, ns) in enumerate(zip(head, program.clauses, names)):  # in clause order
+        k = comp_of.get(h)
+        if k is None:
+            continue
+        inside = tuple(j for j, b in enumerate(c.body) if not b.naf and comp_of.get(ns[j]) == k)
+        if inside:
+            recs[k].append((ci, inside))
+        else:
+            exits[k].append(ci)
+    return tuple(_Component(tuple(preds), tuple(e), tuple(r))
+                 for preds, e, r in zip(program.components, exits, recs))
 
 
 def _existence(clause: Clause) -> Clause:

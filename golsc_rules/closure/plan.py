@@ -62,7 +62,8 @@ class _Gen:
         self.clause = clause
         self.variables = clause.variables
         self.num = {v: i for i, v in enumerate(self.variables)}
-        self.var = {v: f"v{i}" for v, i in self.num.items()}
+        self.var = {v: f"v{i}" for v, i in self.num.items()} if text else \
+            dict.fromkeys(self.num, "")  # names only for the source
         self.bound: set[str] = set()
         self.text = text  # False: the steps as data only (`interpret_plan`)
         self.lines: list[str] = []
@@ -136,25 +137,26 @@ class _Gen:
         return key_expr([self.var[a] for a in lit.args]) if lit.args else "()"
 
 
-def _unbound(lit: Lit, bound: set[str]) -> int:
-    return len({a for a in lit.args if a not in bound})
-
-
 def _order(rest: list[Lit], bound: set[str], big: Collection[str]) -> list[Lit]:
-    """Greedy join order of the non-driver literals."""
+    """Greedy join order of the non-driver literals: a literal whose variables are all bound
+    first (a test), else the positive one with the smallest (no variable bound yet, unbound
+    variables, a sort predicate, position)."""
     out, todo, bound = [], list(rest), set(bound)
     while todo:
-        ready = [lit for lit in todo if _unbound(lit, bound) == 0]
-        if ready:
-            pick = ready[0]
-        else:
-            candidates = [lit for lit in todo if not lit.naf]
-            pick = min(candidates, key=lambda lit: (
-                _unbound(lit, bound) == len(set(lit.args)), _unbound(lit, bound),
-                lit.name in big, todo.index(lit)))
-        todo.remove(pick)
-        out.append(pick)
-        bound.update(pick.args)
+        pick = next((lit for lit in todo if bound.issuperset(lit.args)), None)
+        if pick is None:
+            best = None
+            for k, lit in enumerate(todo):
+                if lit.naf:
+                    continue
+                own = set(lit.args)
+                unbound = len(own - bound)
+                key = (unbound == len(own), unbound, lit.name in big, k)
+                if best is None or key < best:
+                    best, pick = key, lit
+        todo.remove(pick)  # type: ignore[arg-type]
+        out.append(pick)  # type: ignore[arg-type]
+        bound.update(pick.args)  # type: ignore[union-attr]
     return out
 
 
@@ -167,18 +169,20 @@ def _generate(clause: Clause, driver: int, big: Collection[str], text: bool = Tr
     steps = _order(rest, g.bound, big)
     pending: list[str] = []
     data: list[tuple[int, tuple[int, ...], bool]] = []
+    num = g.num.__getitem__
     for lit in steps:
-        if all(a in g.bound for a in lit.args):
+        if g.bound.issuperset(lit.args):
             rel = g.rel(lit)
             if text:
                 pending.append(f"{g.ground_key(lit)} {'not in' if lit.naf else 'in'} {rel}")
-            data.append((len(g.slots) - 1, tuple(g.num[a] for a in lit.args), lit.naf))
+            data.append((len(g.slots) - 1, tuple(map(num, lit.args)), lit.naf))
             continue
         if data:
             g.test(pending, data)
             pending, data = [], []
-        positions = tuple(i for i, a in enumerate(lit.args) if a in g.bound)
-        free = [a for a in lit.args if a not in g.bound]
+        bound = g.bound
+        positions = tuple(i for i, a in enumerate(lit.args) if a in bound)
+        free = [a for a in lit.args if a not in bound]
         if positions:
             name = g.index(lit, positions)
             source = f"{name}.get({key_expr([g.var[lit.args[i]] for i in positions])}, ())" \
@@ -191,8 +195,8 @@ def _generate(clause: Clause, driver: int, big: Collection[str], text: bool = Tr
             g.loop(g.rel(lit), free, ("rel", len(g.slots) - 1, False))
     if data:
         g.test(pending, data)
-    keep = not set(g.variables) <= set(clause.head.args)
-    g.ops.append(("emit", tuple(g.num[a] for a in clause.head.args), keep))
+    keep = not set(clause.head.args).issuperset(g.variables)
+    g.ops.append(("emit", tuple(map(num, clause.head.args)), keep))
     if text:
         _emit_head(g, keep)
     return g

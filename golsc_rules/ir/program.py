@@ -48,11 +48,13 @@ How a rule is lowered:
 
 from __future__ import annotations
 
+import gc
 import itertools
 import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import Enum
+from operator import attrgetter
 
 from golsc_rules.errors import Diagnostic, GolscError, Span, error
 from golsc_rules.ir import formula as F
@@ -105,7 +107,11 @@ class Clause:
 
     @property
     def variables(self) -> tuple[str, ...]:
-        return tuple(dict.fromkeys(v for lit in (self.head, *self.body) for v in lit.args))
+        """The clause's variables, in order of first occurrence (head first)."""
+        args = list(self.head.args)
+        for lit in self.body:
+            args += lit.args
+        return tuple(dict.fromkeys(args))
 
     def __str__(self) -> str:
         return f"{self.head} :- {', '.join(map(str, self.body))}.  % {self.rule_id}"
@@ -161,6 +167,27 @@ def auxiliary_name(rule_id: str, n: int) -> str:
 
 # ---- lowering ---------------------------------------------------------------------------------
 Conj = tuple[Lit, ...]
+_new = object.__new__
+_PRED = attrgetter("pred")
+_NO_ENV: dict[str, str] = {}
+
+
+def _lit(pred: str, args: tuple[str, ...], kind: Kind, naf: bool = False,
+         span: Span | None = None) -> Lit:
+    """``Lit(...)`` without the frozen dataclass's one ``object.__setattr__`` per field: lowering
+    makes a few thousand literals, and this is a third of the cost (the same object)."""
+    lit = _new(Lit)
+    d = lit.__dict__
+    d["pred"], d["args"], d["kind"], d["naf"], d["span"] = pred, args, kind, naf, span
+    return lit
+
+
+def _clause(head: Lit, body: Conj, rule_id: str, span: Span | None) -> Clause:
+    """``Clause(...)``, built as `_lit` builds a literal."""
+    clause = _new(Clause)
+    d = clause.__dict__
+    d["head"], d["body"], d["rule_id"], d["span"] = head, body, rule_id, span
+    return clause
 
 
 class _Lowering:
@@ -185,27 +212,42 @@ class _Lowering:
     def dnf(self, f: F.Formula, positive: bool = True,
             env: dict[str, str] | None = None) -> list[Conj]:
         """The disjuncts of f (or of ~f), each a conjunction of literals."""
-        env = env or {}
-        if isinstance(f, F.Atom):
-            return [(self._atom(f, positive, env),)]
+        if env is None:
+            env = _NO_ENV  # never written: `exists` extends a copy
+        t = type(f)
+        if t is F.Atom:
+            if positive:  # the common case, inlined
+                args = tuple(map(env.get, f.args, f.args)) if env else f.args  # type: ignore
+                return [(_lit(f.pred, args, Kind.OBSERVABLE, False, f.span),)]  # type: ignore
+            return [(self._atom(f, positive, env),)]  # type: ignore[arg-type]
+        if t is F.And or t is F.Or:
+            parts = [self.dnf(a, positive, env) for a in f.args]  # type: ignore[union-attr]
+            return _product(parts) if (t is F.And) == positive else _union(parts)
+        if t is F.Not:
+            return self.dnf(f.arg, not positive, env)  # type: ignore[union-attr]
         if isinstance(f, F.Modal):
             if not positive:
                 raise self._bad_negation(f, "a conclusion cannot be negated")
-            args = tuple(env.get(a, a) for a in f.atom.args)
-            return [(Lit(f.name, args, Kind.DERIVED, span=f.span),)]
-        if isinstance(f, F.Not):
-            return self.dnf(f.arg, not positive, env)
+            args = tuple(map(env.get, f.atom.args, f.atom.args)) if env else f.atom.args
+            return [(_lit(f.name, args, Kind.DERIVED, False, f.span),)]
         if isinstance(f, F.Exists):
             if not positive:
                 raise self._bad_negation(f, "a negated `exists` has no reading as a rule")
             return self.dnf(f.body, True, {**env, f.var: self.fresh(f.var)})
-        if isinstance(f, (F.And, F.Or)):
-            parts = [self.dnf(a, positive, env) for a in f.args]
-            return _product(parts) if isinstance(f, F.And) == positive else _union(parts)
+        if isinstance(f, (F.And, F.Or, F.Atom, F.Not)):  # a subclass: the same as its base
+            return self._dnf_subclass(f, positive, env)
         if isinstance(f, F.Implies):  # A -> B is ~A | B
             left, right = self.dnf(f.left, not positive, env), self.dnf(f.right, positive, env)
             return _union([left, right]) if positive else _product([left, right])
         return self._iff(f, positive, env)
+
+    def _dnf_subclass(self, f: F.Formula, positive: bool, env: dict[str, str]) -> list[Conj]:
+        if isinstance(f, F.Atom):
+            return [(self._atom(f, positive, env),)]
+        if isinstance(f, F.Not):
+            return self.dnf(f.arg, not positive, env)
+        parts = [self.dnf(a, positive, env) for a in f.args]  # type: ignore[union-attr]
+        return _product(parts) if isinstance(f, F.And) == positive else _union(parts)
 
     def _iff(self, f: F.Iff, positive: bool, env: dict[str, str]) -> list[Conj]:
         # A <-> B is (A & B) | (~A & ~B); its negation (A & ~B) | (~A & B)
@@ -216,14 +258,14 @@ class _Lowering:
         return _union([_product([a, nb]), _product([na, b])])
 
     def _atom(self, f: F.Atom, positive: bool, env: dict[str, str]) -> Lit:
-        args = tuple(env.get(a, a) for a in f.args)
+        args = tuple(map(env.get, f.args, f.args)) if env else f.args
         if positive:
-            return Lit(f.pred, args, Kind.OBSERVABLE, span=f.span)
+            return _lit(f.pred, args, Kind.OBSERVABLE, False, f.span)
         pred = self.vocab.predicates.get(f.pred) if self.vocab is not None else None
         if pred is not None and not pred.observable:
             raise self._bad_negation(f, f"'{f.pred}' is an action: only observables can be "
                                      "reported false")
-        return Lit(f.pred, args, Kind.REPORTED_FALSE, span=f.span)
+        return _lit(f.pred, args, Kind.REPORTED_FALSE, False, f.span)
 
     def _bad_negation(self, f: F.Formula, why: str) -> GolscError:
         return GolscError(error(
@@ -235,23 +277,50 @@ class _Lowering:
 def _product(parts: list[list[Conj]]) -> list[Conj]:
     out: list[Conj] = [()]
     for disjuncts in parts:
-        out = [tuple(dict.fromkeys(c + d)) for c in out for d in disjuncts]
+        if len(out) == 1 and len(disjuncts) == 1:
+            out = [_dedup(out[0] + disjuncts[0])]
+        else:
+            out = [_dedup(c + d) for c in out for d in disjuncts]
     return out
 
 
+def _dedup(conj: Conj) -> Conj:
+    """The conjunction without repeated literals, first occurrences kept. Equal literals share
+    a predicate: when no two do, there is nothing to drop (and nothing to hash)."""
+    if len(conj) < 2 or len(set(map(_PRED, conj))) == len(conj):
+        return conj
+    return tuple(dict.fromkeys(conj))
+
+
 def _union(parts: list[list[Conj]]) -> list[Conj]:
-    return list(dict.fromkeys(c for disjuncts in parts for c in disjuncts))
+    flat = [c for disjuncts in parts for c in disjuncts]
+    if len(flat) < 2 or len({tuple(map(_PRED, c)) for c in flat}) == len(flat):
+        return flat  # equal conjunctions have the same predicates in the same order
+    return list(dict.fromkeys(flat))
 
 
 def lower(rules: Iterable[Rule], vocab: Vocabulary | None = None) -> Program:
     """Lower checked IR rules to a stratified normal program (see the module docstring)."""
+    if not gc.isenabled():
+        return _lower(rules, vocab)
+    # Thousands of small acyclic objects: with the cyclic collector on, they set off
+    # collections that walk the whole process; reference counting frees them all the same.
+    gc.disable()
+    try:
+        return _lower(rules, vocab)
+    finally:
+        gc.enable()
+
+
+def _lower(rules: Iterable[Rule], vocab: Vocabulary | None) -> Program:
     clauses: list[Clause] = []
     auxiliaries: list[Auxiliary] = []
     diags: list[Diagnostic] = []
     taken: set[str] = set()
+    sorts = _Sorts(vocab)
     for rule in rules:
         try:
-            rc, ra = _lower_rule(rule, vocab, taken)
+            rc, ra = _lower_rule(rule, vocab, taken, sorts)
         except GolscError as exc:
             diags.extend(exc.diagnostics)
             continue
@@ -263,71 +332,107 @@ def lower(rules: Iterable[Rule], vocab: Vocabulary | None = None) -> Program:
     return Program(tuple(clauses), strata, components, tuple(auxiliaries))
 
 
-def _lower_rule(rule: Rule, vocab: Vocabulary | None, taken: set[str]
+class _Sorts:
+    """What the sort guards ask of the vocabulary, memoised for one `lower` call."""
+
+    def __init__(self, vocab: Vocabulary | None) -> None:
+        self.vocab = vocab
+        self._places: dict[tuple[str, Kind], tuple[str, ...]] = {}
+        self._sub: dict[tuple[str, str], bool] = {}
+        self._guard: dict[tuple[str, str], Lit] = {}
+
+    def places(self, lit: Lit) -> tuple[str, ...]:
+        """The argument sorts of the literal's vocabulary predicate (none if it has none)."""
+        key = (lit.pred, lit.kind)
+        found = self._places.get(key)
+        if found is None:
+            pred = self.vocab.predicates.get(_base(lit)) if self.vocab is not None else None
+            found = self._places[key] = pred.sorts if pred is not None else ()
+        return found
+
+    def is_subsort(self, sub: str, sup: str) -> bool:
+        found = self._sub.get((sub, sup))
+        if found is None:
+            found = self._sub[(sub, sup)] = self.vocab.is_subsort(sub, sup)  # type: ignore
+        return found
+
+    def sorted_by(self, conj: Conj, var: str, sort: str) -> bool:
+        """Whether a literal of `conj` puts `var` in a place of sort `sort` or below."""
+        for lit in conj:
+            for a, s in zip(lit.args, self.places(lit)):
+                if a == var and self.is_subsort(s, sort):
+                    return True
+        return False
+
+    def guard(self, sort: str, var: str) -> Lit:
+        found = self._guard.get((sort, var))
+        if found is None:
+            pred = self.vocab.sort_predicate(sort) if self.vocab is not None else camel(sort)
+            found = self._guard[(sort, var)] = _lit(pred, (var,), Kind.OBSERVABLE)
+        return found
+
+
+def _lower_rule(rule: Rule, vocab: Vocabulary | None, taken: set[str], sorts: _Sorts
                 ) -> tuple[list[Clause], list[Auxiliary]]:
     low = _Lowering(rule, vocab)
     body = low.dnf(rule.logic.body)
     aux_clauses, auxes = _exceptions(rule, low, taken)
-    naf = tuple(Lit(a.name, a.args, Kind.DERIVED, True, rule.logic.unless.span
-                    if rule.logic.unless is not None else None) for a in auxes)
+    unless = rule.logic.unless
+    naf = tuple(_lit(a.name, a.args, Kind.DERIVED, True,
+                     unless.span if unless is not None else None) for a in auxes)
+    heads = [_lit(head.name, head.atom.args, Kind.DERIVED, False, head.span)
+             for head in rule.logic.heads]
+    rule_sorts = dict(rule.sorts)
+    variables = rule.logic.variables
+    needed = {v for lit in naf for v in lit.args}
     out: list[Clause] = []
     for conj in body:
-        for head in rule.logic.heads:
-            h = Lit(head.name, head.atom.args, Kind.DERIVED, span=head.span)
-            guards = _guards(rule, vocab, conj, (h, *naf))
-            out.append(Clause(h, conj + guards + naf, rule.id, rule.span))
+        bound = {v for lit in conj for v in lit.args}
+        for h in heads:
+            wanted = [v for v in variables if v in bound or v in needed or v in h.args]
+            guards = _guards(rule, sorts, conj, bound, rule_sorts, wanted)
+            out.append(_clause(h, conj + guards + naf, rule.id, rule.span))
     return out + aux_clauses, auxes
 
 
 def _exceptions(rule: Rule, low: _Lowering, taken: set[str]
                 ) -> tuple[list[Clause], list[Auxiliary]]:
-    if rule.logic.unless is None:
+    unless = rule.logic.unless
+    if unless is None:
         return [], []
     universal = rule.logic.variables
     groups: dict[tuple[str, ...], list[Conj]] = {}
-    for conj in low.dnf(rule.logic.unless):
+    for conj in low.dnf(unless):
         mentioned = {v for lit in conj for v in lit.args}
         groups.setdefault(tuple(v for v in universal if v in mentioned), []).append(conj)
     clauses, auxes = [], []
+    prefix = auxiliary_name(rule.id, 0)[:-1]  # the name without its number
     n = 0
     for args, disjuncts in groups.items():
         n += 1
-        while auxiliary_name(rule.id, n) in taken:
+        while f"{prefix}{n}" in taken:
             n += 1
-        name = auxiliary_name(rule.id, n)
+        name = f"{prefix}{n}"
         taken.add(name)
         auxes.append(Auxiliary(name, rule.id, args, tuple(disjuncts)))
-        head = Lit(name, args, Kind.DERIVED, span=rule.logic.unless.span)
-        clauses.extend(Clause(head, conj, rule.id, rule.span) for conj in disjuncts)
+        head = _lit(name, args, Kind.DERIVED, False, unless.span)
+        clauses.extend(_clause(head, conj, rule.id, rule.span) for conj in disjuncts)
     return clauses, auxes
 
 
-def _guards(rule: Rule, vocab: Vocabulary | None, conj: Conj, needs: tuple[Lit, ...]
-            ) -> tuple[Lit, ...]:
+def _guards(rule: Rule, sorts: _Sorts, conj: Conj, bound: set[str], rule_sorts: dict[str, str],
+            wanted: list[str]) -> tuple[Lit, ...]:
     """Sort-predicate literals for the rule variables the positive literals do not sort."""
-    sorts = dict(rule.sorts)
-    bound = {v for lit in conj for v in lit.args}
-    wanted = [v for v in rule.logic.variables
-              if v in bound or any(v in lit.args for lit in needs)]
     out: list[Lit] = []
+    checked = sorts.vocab is not None
     for v in wanted:
-        if v in bound and (vocab is None or v not in sorts or _sorted_by(vocab, conj, v, sorts[v])):
+        sort = rule_sorts.get(v)
+        if v in bound and (not checked or sort is None or sorts.sorted_by(conj, v, sort)):
             continue
-        if v not in sorts:
+        if sort is None:
             raise GolscError(_unbound(rule, v))
-        pred = vocab.sort_predicate(sorts[v]) if vocab is not None else camel(sorts[v])
-        out.append(Lit(pred, (v,), Kind.OBSERVABLE))
+        out.append(sorts.guard(sort, v))
     return tuple(out)
-
-
-def _sorted_by(vocab: Vocabulary, conj: Conj, var: str, sort: str) -> bool:
-    for lit in conj:
-        pred = vocab.predicates.get(_base(lit))
-        if pred is None:
-            continue
-        if any(a == var and vocab.is_subsort(s, sort) for a, s in zip(lit.args, pred.sorts)):
-            return True
-    return False
 
 
 def _base(lit: Lit) -> str:
