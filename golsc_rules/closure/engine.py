@@ -516,33 +516,33 @@ class _Tables:
 
 def _scan(clauses: tuple[Clause, ...]) -> _Tables:
     reported_false, derived = Kind.REPORTED_FALSE, Kind.DERIVED
-    t = _Tables([], [], [], [], [], {}, frozenset(), frozenset(), frozenset())
+    head, names, positive, needs, drivers = [], [], [], [], []
+    arity: dict[str, int] = {}
     inputs: set[str] = set()
     naf: set[str] = set()
-    driving: set[str] = set()
-    arity = t.arity
     for c in clauses:
-        h = c.head
-        t.head.append("~" + h.pred if h.kind is reported_false else h.pred)
-        arity.setdefault(t.head[-1], len(h.args))
-        ns, pos = [], []
-        for i, b in enumerate(c.body):
-            n = "~" + b.pred if b.kind is reported_false else b.pred  # `Lit.name`, inlined
-            ns.append(n)
-            arity.setdefault(n, len(b.args))
+        h, body = c.head, c.body
+        hn = "~" + h.pred if h.kind is reported_false else h.pred
+        head.append(hn)
+        if hn not in arity:
+            arity[hn] = len(h.args)
+        ns = tuple(["~" + b.pred if b.kind is reported_false else b.pred for b in body])
+        pos = tuple([i for i, b in enumerate(body) if not b.naf])
+        for b, n in zip(body, ns):
+            if n not in arity:
+                arity[n] = len(b.args)
             if b.kind is not derived:
                 inputs.add(n)
             if b.naf:
                 naf.add(n)
-            else:
-                pos.append(i)
-        t.names.append(tuple(ns))
-        t.positive.append(tuple(pos))
-        t.drivers.append(tuple((i, ns[i]) for i in pos))
-        t.needs.append(tuple(dict.fromkeys(ns[i] for i in pos)))
-        driving.update(ns[i] for i in pos)
-    return _Tables(t.head, t.names, t.positive, t.needs, t.drivers, arity, frozenset(inputs),
-                   frozenset(naf), frozenset(driving))
+        names.append(ns)
+        positive.append(pos)
+        drive = tuple([(i, ns[i]) for i in pos])
+        drivers.append(drive)
+        needs.append(tuple(dict.fromkeys([n for _, n in drive])))
+    driving = frozenset(n for ns in needs for n in ns)
+    return _Tables(head, names, positive, needs, drivers, arity, frozenset(inputs),
+                   frozenset(naf), driving)
 
 
 def _components(program: Program, head: list[str], names: list[tuple[str, ...]]

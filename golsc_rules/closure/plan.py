@@ -239,8 +239,58 @@ def interpret_plan(clause: Clause, index: int, driver: int, big: Collection[str]
     """The same join as `compile_plan`, run by an interpreter of its steps: slower per atom,
     but ready at once (Python's compiler takes ~0.1 ms a plan, more than a small scene needs).
     Same loops in the same order: the same atoms with the same derivations."""
-    g = _generate(clause, driver, big, text=False)
-    return Plan(_interpreted(g), tuple(g.indexes), "")
+    ops, slots, n = _steps(clause, driver, big)
+    return Plan(_interpreted(ops, slots, clause.head.name, n), (), "")
+
+
+def _steps(clause: Clause, driver: int, big: Collection[str]
+           ) -> tuple[list[_Op], list[tuple[str, str, tuple[int, ...]]], int]:
+    """The steps `_generate` makes (ops, slots, number of variables), without the source:
+    what the interpreter needs, in the first closure that runs the plan, made the cheap way.
+    `_generate(..., text=True)` gives the same steps (tests/test_closure.py checks it)."""
+    variables = clause.variables
+    num = {v: i for i, v in enumerate(variables)}
+    at = num.__getitem__
+    bound: set[str] = set()
+    slots: list[tuple[str, str, tuple[int, ...]]] = []
+    ops: list[_Op] = []
+
+    def loop(args: list[str] | tuple[str, ...], src: _Source) -> None:
+        numbers, checks, seen = [], [], set()
+        for k, a in enumerate(args):
+            if a in bound or a in seen:
+                numbers.append(-1)
+                checks.append((k, num[a]))
+            else:
+                seen.add(a)
+                numbers.append(num[a])
+        bound.update(seen)
+        ops.append(("loop", src, tuple(numbers), tuple(checks)))
+
+    body, head = clause.body, clause.head
+    loop(body[driver].args, ("D",))
+    data: list[tuple[int, tuple[int, ...], bool]] = []
+    for lit in _order([lit for i, lit in enumerate(body) if i != driver], bound, big):
+        args, name = lit.args, lit.name
+        if bound.issuperset(args):
+            slots.append(("rel", name, ()))
+            data.append((len(slots) - 1, tuple(map(at, args)), lit.naf))
+            continue
+        if data:
+            ops.append(("test", tuple(data)))
+            data = []
+        positions = tuple(i for i, a in enumerate(args) if a in bound)
+        free = [a for a in args if a not in bound]
+        if positions:
+            slots.append(("index", name, positions))
+            loop(free, ("index", len(slots) - 1, tuple(at(args[i]) for i in positions)))
+        else:
+            slots.append(("rel", name, ()))
+            loop(free, ("rel", len(slots) - 1, name == head.name))
+    if data:
+        ops.append(("test", tuple(data)))
+    ops.append(("emit", tuple(map(at, head.args)), not set(head.args).issuperset(variables)))
+    return ops, slots, len(variables)
 
 
 def _getter(numbers: tuple[int, ...]) -> Callable[[list], object]:
@@ -250,11 +300,12 @@ def _getter(numbers: tuple[int, ...]) -> Callable[[list], object]:
     return itemgetter(*numbers)  # one number: the value itself; several: a tuple
 
 
-def _interpreted(g: _Gen) -> ClauseFn:
-    step: Callable[[list, list], None] = _emit_step(*g.ops[-1][1:])
-    for op in reversed(g.ops[:-1]):
+def _interpreted(ops: list[_Op], steps_slots: list[tuple[str, str, tuple[int, ...]]],
+                 head: str, n: int) -> ClauseFn:
+    step: Callable[[list, list], None] = _emit_step(*ops[-1][1:])
+    for op in reversed(ops[:-1]):
         step = _loop_step(op, step) if op[0] == "loop" else _test_step(op, step)
-    head, slots, n = g.clause.head.name, tuple(g.slots), len(g.variables)
+    slots = tuple(steps_slots)
 
     def plan(R: dict, I: Callable, D: object, ci: int) -> list:
         S = [D, R[head], [], ci]
