@@ -458,3 +458,33 @@ def test_export_command_asp_and_unknown_format(planted):
     assert "-can_see(v1,p1)." in out.stdout and "#show must_yield/2." in out.stdout
     bad = run_cli("export", "--to", "nope", "--rules", root)
     assert bad.code == 2 and "asp" in bad.stderr
+
+
+def test_interpreted_plans_have_the_steps_of_the_generated_source():
+    """`plan._steps` (what the first closure interprets) must be the steps `_generate` writes
+    the compiled source from, for every driver of every clause and existence plan."""
+    from golsc_rules.closure.engine import _existence
+    from golsc_rules.closure.plan import _generate, _steps
+
+    corpus, _ = load_corpus()
+    vocab = workload_vocabulary()
+    for rules, v in ((corpus.rules, corpus.vocabulary), (workload_rules(vocab, depth=3), vocab)):
+        engine = compile_program(rules, v)
+        for clause in engine.program.clauses:
+            drivers = [i for i, b in enumerate(clause.body) if not b.naf]
+            for c, ds in ((clause, drivers), (_existence(clause), [0])):
+                for d in ds:
+                    g = _generate(c, d, engine._big)
+                    assert _steps(c, d, engine._big) == (g.ops, g.slots, len(g.variables))
+
+
+def test_a_fresh_engine_gives_the_closure_of_a_warm_one():
+    corpus, _ = load_corpus()
+    warm = compile_program(corpus)
+    for n in (5, 60):
+        scene = random_scene(corpus.vocabulary, warm.program, random.Random(n), n)
+        warm.closure(scene)
+        expected = warm.closure(scene)  # compiled plans
+        cold = compile_program(corpus).closure(scene)  # interpreted plans, a new lowering
+        assert cold.atoms(hidden=True) == expected.atoms(hidden=True)
+        assert cold.derivations(hidden=True) == expected.derivations(hidden=True)
