@@ -488,3 +488,34 @@ def test_a_fresh_engine_gives_the_closure_of_a_warm_one():
         cold = compile_program(corpus).closure(scene)  # interpreted plans, a new lowering
         assert cold.atoms(hidden=True) == expected.atoms(hidden=True)
         assert cold.derivations(hidden=True) == expected.derivations(hidden=True)
+
+
+def test_membership_checks_of_exceptions_answer_as_their_existence_plans():
+    """An exception clause whose head binds every variable is checked by membership tests
+    (`engine._membership`); on the corpus they must agree with the existence plan."""
+    from golsc_rules.closure.engine import _existence, _membership, to_key
+    from golsc_rules.closure.plan import compile_plan
+
+    corpus, _ = load_corpus()
+    engine = compile_program(corpus)
+    scene = random_scene(corpus.vocabulary, engine.program, random.Random(7), 40)
+    closure = engine.closure(scene)
+    state = closure._complete()
+    entities = sorted({a for f in scene.facts for a in f.atom.args})
+    rng = random.Random(1)
+    checked = held = 0
+    for ci, clause in enumerate(engine.program.clauses):
+        test = _membership(clause, engine._names[ci])
+        if test is None or not clause.head.pred.startswith("_unless_"):
+            continue
+        arity = len(clause.head.args)
+        keys = [to_key(tuple(rng.choice(entities) for _ in range(arity))) for _ in range(20)]
+        keys += list(state.R[clause.head.pred])[:20]
+        plan = compile_plan(_existence(clause), ci, 0, engine._big).fn
+        for key in keys:
+            state.R["\x00found"] = {}
+            expected = bool(plan(state.R, state.index, (key,), ci))
+            assert test(state.R, key) is expected, (clause, key)
+            checked += 1
+            held += expected
+    assert checked > 1000 and held > 0

@@ -24,7 +24,14 @@ from collections.abc import Callable, Iterable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 
-from golsc_rules.closure.plan import ClauseFn, Plan, compile_plan, interpret_plan
+from golsc_rules.closure.plan import (
+    EMPTY,
+    ClauseFn,
+    Plan,
+    compile_plan,
+    interpret_plan,
+    key_getter,
+)
 from golsc_rules.ir.corpus import Corpus
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary, lower
@@ -261,6 +268,9 @@ class Engine:
             t.head, t.positive, t.needs, t.drivers
         self._arity, self._inputs, self._naf = t.arity, t.inputs, t.naf
         self._components = _components(program, t.head, t.names)
+        self._names = t.names
+        # exception clauses whose head binds every variable: their check is membership tests
+        self._tests: dict[int, Callable[[Relations, Key], bool] | None] = {}
         self._derived = frozenset(program.derived)
         # exception auxiliaries only ever tested with `not`: computed for the keys tested only
         self._lazy = frozenset(p for p in program.derived
@@ -384,6 +394,11 @@ class Engine:
 
     def _holds(self, state: _State, ci: int, key: Key) -> bool:
         """Whether the body of clause `ci` holds with its head bound to `key`."""
+        test = self._tests.get(ci, _UNSET)
+        if test is _UNSET:
+            test = self._tests[ci] = _membership(self.program.clauses[ci], self._names[ci])
+        if test is not None:
+            return test(state.R, key)  # type: ignore[operator]
         fn = self._fns.get((ci, -1)) or self._first_uses(ci, -1, 1)
         state.R[_FOUND] = {}
         return bool(fn(state.R, state.index, (key,), ci))
@@ -563,6 +578,32 @@ def _components(program: Program, head: list[str], names: list[tuple[str, ...]]
                  for preds, e, r in zip(program.components, exits, recs))
 
 
+_UNSET = object()
+
+
+def _membership(clause: Clause, names: tuple[str, ...]
+                ) -> Callable[[Relations, Key], bool] | None:
+    """When the head binds every variable of the clause (and no variable twice), whether its
+    body holds for a head key is a test of each body literal, ground: no join plan needed.
+    None otherwise. The answer is the existence plan's (tests/test_closure.py checks it)."""
+    head = clause.head.args
+    if len(set(head)) != len(head) or not set(clause.variables) <= set(head):
+        return None
+    where = {a: i for i, a in enumerate(head)}
+    tests = tuple((n, key_getter(tuple(where[a] for a in b.args)), b.naf)
+                  for b, n in zip(clause.body, names))
+    one = len(head) == 1
+
+    def holds(R: Relations, key: Key) -> bool:
+        values = (key,) if one else key
+        for name, get, naf in tests:
+            if (get(values) in R.get(name, EMPTY)) is naf:
+                return False
+        return True
+
+    return holds
+
+
 def _existence(clause: Clause) -> Clause:
     """``found :- bound(head args), body``: run on one bound key, it finds whether the body
     holds for it."""
@@ -573,8 +614,9 @@ def _existence(clause: Clause) -> Clause:
 def compile_program(source: Corpus | Iterable[Rule] | Program,
                     vocab: Vocabulary | None = None) -> Engine:
     """Lower and prepare a corpus, rules or a program once; closures then reuse its plans."""
-    if isinstance(source, Corpus):
-        return Engine(lower(source.rules, source.vocabulary), source.vocabulary)
-    if isinstance(source, Program):
-        return Engine(source, vocab)
-    return Engine(lower(list(source), vocab), vocab)
+    with _collector_paused():  # thousands of acyclic objects (see `_collector_paused`)
+        if isinstance(source, Corpus):
+            return Engine(lower(source.rules, source.vocabulary), source.vocabulary)
+        if isinstance(source, Program):
+            return Engine(source, vocab)
+        return Engine(lower(list(source), vocab), vocab)

@@ -293,7 +293,7 @@ def _steps(clause: Clause, driver: int, big: Collection[str]
     return ops, slots, len(variables)
 
 
-def _getter(numbers: tuple[int, ...]) -> Callable[[list], object]:
+def key_getter(numbers: tuple[int, ...]) -> Callable[[list | tuple], object]:
     """The dict key of the values of `numbers` in an environment (as `key_expr`)."""
     if not numbers:
         return lambda env: ()
@@ -320,7 +320,7 @@ EMPTY: dict = {}
 
 
 def _emit_step(head: tuple[int, ...], keep: bool) -> Callable[[list, list], None]:
-    key = _getter(head)
+    key = key_getter(head)
 
     def emit(env: list, S: list) -> None:
         k = key(env)
@@ -333,7 +333,7 @@ def _emit_step(head: tuple[int, ...], keep: bool) -> Callable[[list, list], None
 
 
 def _test_step(op: _Op, inner: Callable[[list, list], None]) -> Callable[[list, list], None]:
-    conds = tuple((4 + slot, _getter(nums), naf) for slot, nums, naf in op[1])
+    conds = tuple((4 + slot, key_getter(nums), naf) for slot, nums, naf in op[1])
 
     def test(env: list, S: list) -> None:
         for slot, key, naf in conds:
@@ -348,7 +348,7 @@ def _loop_step(op: _Op, inner: Callable[[list, list], None]) -> Callable[[list, 
     _, src, numbers, checks = op
     kind = src[0]
     slot = 4 + src[1] if kind != "D" else 0
-    key = _getter(src[2]) if kind == "index" else None
+    key = key_getter(src[2]) if kind == "index" else None
     copy = kind == "rel" and src[2]
     single = len(numbers) == 1 and not checks
     binds = tuple((k, v) for k, v in enumerate(numbers) if v >= 0)

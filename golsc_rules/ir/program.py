@@ -275,13 +275,17 @@ class _Lowering:
 
 
 def _product(parts: list[list[Conj]]) -> list[Conj]:
+    # repeated literals are dropped once, at the end: dropping them along the way, keeping
+    # first occurrences, gives the same conjunctions
+    if all(len(disjuncts) == 1 for disjuncts in parts):  # a conjunction of literals
+        conj: Conj = ()
+        for disjuncts in parts:
+            conj += disjuncts[0]
+        return [_dedup(conj)]
     out: list[Conj] = [()]
     for disjuncts in parts:
-        if len(out) == 1 and len(disjuncts) == 1:
-            out = [_dedup(out[0] + disjuncts[0])]
-        else:
-            out = [_dedup(c + d) for c in out for d in disjuncts]
-    return out
+        out = [c + d for c in out for d in disjuncts]
+    return [_dedup(c) for c in out]
 
 
 def _dedup(conj: Conj) -> Conj:
@@ -457,15 +461,19 @@ def stratify(clauses: Iterable[Clause]
     clauses = list(clauses)
     nodes: dict[str, None] = {}
     edges: dict[tuple[str, str], Clause | None] = {}
+    derived = Kind.DERIVED
     for c in clauses:
-        nodes.setdefault(c.head.pred)
+        head = c.head.pred
+        nodes[head] = None
         for lit in c.body:
-            if lit.kind is Kind.DERIVED:
-                nodes.setdefault(lit.pred)
-                key = (lit.pred, c.head.pred)
-                if lit.naf or key not in edges:
-                    edges[key] = c if lit.naf else edges.get(key)
-    comps = _components(list(nodes), [e for e in edges])
+            if lit.kind is derived:
+                nodes[lit.pred] = None
+                key = (lit.pred, head)
+                if lit.naf:
+                    edges[key] = c  # the last clause with this exception names the cycle
+                elif key not in edges:
+                    edges[key] = None
+    comps = _components(list(nodes), list(edges))
     comp_of = {p: i for i, comp in enumerate(comps) for p in comp}
     level = [0] * len(comps)
     incoming: dict[int, list[tuple[int, bool]]] = {}
@@ -474,11 +482,12 @@ def stratify(clauses: Iterable[Clause]
             raise GolscError(_cycle(neg, a, b))
         incoming.setdefault(comp_of[b], []).append((comp_of[a], neg is not None))
     for i in range(len(comps)):  # components are in topological order
-        level[i] = max((level[j] + int(neg) for j, neg in incoming.get(i, []) if j != i),
+        level[i] = max((level[j] + int(neg) for j, neg in incoming.get(i, ()) if j != i),
                        default=0)
-    strata = [sorted(p for i, comp in enumerate(comps) if level[i] == k for p in comp)
-              for k in range(max(level, default=-1) + 1)]
-    return tuple(tuple(s) for s in strata), tuple(tuple(c) for c in comps)
+    strata: list[list[str]] = [[] for _ in range(max(level, default=-1) + 1)]
+    for k, comp in zip(level, comps):
+        strata[k] += comp
+    return tuple(tuple(sorted(s)) for s in strata), tuple(tuple(c) for c in comps)
 
 
 def _cycle(clause: Clause, premise: str, conclusion: str) -> Diagnostic:
