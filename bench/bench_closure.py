@@ -10,7 +10,10 @@ N = 5, 20, 100, 500, 2000 entities and dense variants, it times, interleaved in 
 - clingo, warm: a fresh `clingo.Control`, then parse, ground and solve the exported program
   (`export.asp`, showing only the derived predicates) with the scene's facts, and read the model
   back in one piece (`model.symbols(shown=True)`); program and facts text made beforehand;
-- clingo, cold: the same plus lowering the rules and writing the program and facts text.
+- clingo, cold: the same plus lowering the rules and writing the program and facts text;
+- ours first and clingo first: the two cold runs with the lowering cache emptied before each
+  (`ir.program.clear_cache()`), as for the first lowering in a new process. In the cold
+  columns both find the rules' lowerings cached (the same rule objects, lowered before).
 
 Each warm run follows an untimed run of the same contender, as when a process computes the
 closures of many scenes in a row (a run right after the other contender's finds the CPU caches
@@ -46,7 +49,7 @@ from golsc_rules.closure.generate import (
 )
 from golsc_rules.export import asp
 from golsc_rules.ir.corpus import load_corpus
-from golsc_rules.ir.program import Lit, lower
+from golsc_rules.ir.program import Lit, clear_cache, lower
 from golsc_rules.ir.rules import Rule
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
@@ -82,6 +85,8 @@ class Row:
     clingo_warm: float
     clingo_cold: float
     same: bool
+    ours_first: float = 0.0  # cold, with no rule lowered before in the process
+    clingo_first: float = 0.0
 
 
 def corpus_workload() -> Workload:
@@ -156,7 +161,7 @@ def measure(w: Workload, engine: Engine, n: int, dense: bool, repeat: int) -> Ro
     mine = ours(engine, scene)  # the plans it needs are made; compiled from the next run on
     theirs = as_atoms(clingo_model(text), names)
     same = our_atoms(mine) == theirs
-    times: dict[str, list[float]] = {"ow": [], "oc": [], "cw": [], "cc": []}
+    times: dict[str, list[float]] = {"ow": [], "oc": [], "cw": [], "cc": [], "of": [], "cf": []}
     for _ in range(repeat):  # interleaved, so that both see the same machine load
         ours(engine, scene)  # each warm run follows one of its own (CPU caches, allocator)
         t, warm = _timed(lambda: ours(engine, scene))
@@ -168,11 +173,18 @@ def measure(w: Workload, engine: Engine, n: int, dense: bool, repeat: int) -> Ro
         times["oc"].append(t)
         t, cold_model = _timed(lambda: clingo_model(clingo_text(w, scene)[0]))
         times["cc"].append(t)
-        same = same and warm == mine and cold == mine and as_atoms(model, names) == theirs \
-            and as_atoms(cold_model, names) == theirs  # type: ignore[arg-type]
+        clear_cache()  # as in a new process: no rule lowered yet
+        t, first = _timed(lambda: ours(compile_program(w.rules, w.vocab), scene))
+        times["of"].append(t)
+        clear_cache()
+        t, first_model = _timed(lambda: clingo_model(clingo_text(w, scene)[0]))
+        times["cf"].append(t)
+        same = same and warm == mine and cold == mine and first == mine \
+            and as_atoms(model, names) == theirs and as_atoms(cold_model, names) == theirs \
+            and as_atoms(first_model, names) == theirs  # type: ignore[arg-type]
     med = {k: statistics.median(v) for k, v in times.items()}
     return Row(w.name, n, dense, len(scene.facts), len(theirs), med["ow"], med["oc"], med["cw"],
-               med["cc"], same)
+               med["cc"], same, med["of"], med["cf"])
 
 
 def run(sizes: Sequence[tuple[int, bool]], repeat: int, workloads: Sequence[Workload]
@@ -192,16 +204,18 @@ def _ms(seconds: float) -> str:
 
 def table(rows: Sequence[Row]) -> str:
     head = ("| workload | N | facts | derived | ours warm ms | ours cold ms | clingo ms "
-            "| clingo cold ms | ratio warm | ratio cold | same atoms |")
-    lines = [head, "|" + "---|" * 11]
+            "| clingo cold ms | ours first ms | clingo first ms | ratio first | ratio warm "
+            "| ratio cold | same atoms |")
+    lines = [head, "|" + "---|" * 14]
     for r in rows:
         ratio_w, ratio_c = r.ours_warm / r.clingo_warm, r.ours_cold / r.clingo_cold
+        ratio_f = f"{r.ours_first / r.clingo_first:.2f}" if r.clingo_first else "-"
         mark = "" if ratio_w <= TARGET else " (over 0.3)"
         lines.append(
             f"| {r.workload} | {r.n:,}{', dense' if r.dense else ''} | {r.facts:,} "
             f"| {r.derived:,} | {_ms(r.ours_warm)} | {_ms(r.ours_cold)} | {_ms(r.clingo_warm)} "
-            f"| {_ms(r.clingo_cold)} | {ratio_w:.2f}{mark} | {ratio_c:.2f} "
-            f"| {'yes' if r.same else 'NO'} |")
+            f"| {_ms(r.clingo_cold)} | {_ms(r.ours_first)} | {_ms(r.clingo_first)} | {ratio_f} "
+            f"| {ratio_w:.2f}{mark} | {ratio_c:.2f} | {'yes' if r.same else 'NO'} |")
     return "\n".join(lines)
 
 

@@ -12,7 +12,7 @@ from golsc_rules.closure.generate import workload_rules, workload_vocabulary
 from golsc_rules.errors import Severity, Span
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.corpus import Corpus, load_corpus
-from golsc_rules.ir.program import Kind, Lit, auxiliary_name, lower
+from golsc_rules.ir.program import Kind, Lit, auxiliary_name, clear_cache, lower
 from golsc_rules.ir.rules import Citation, Rule, RuleLogic
 
 
@@ -216,9 +216,13 @@ def _everything(program) -> tuple:
 
 
 def _same_as_reference(rules, vocab) -> None:
-    new, old = lower(rules, vocab), reference.lower(rules, vocab)
-    assert new == old
-    assert _everything(new) == _everything(old)
+    """Lowered first (cache empty), then again (each rule's lowering from the cache)."""
+    old = _everything(reference.lower(rules, vocab))
+    clear_cache()
+    first, cached = lower(rules, vocab), lower(rules, vocab)
+    assert first == cached == reference.lower(rules, vocab)
+    assert _everything(first) == old
+    assert _everything(cached) == old
 
 
 def test_lowering_the_corpus_gives_the_reference_program():
@@ -227,6 +231,36 @@ def test_lowering_the_corpus_gives_the_reference_program():
     _same_as_reference(corpus.rules, None)
     # a rule id used twice: the second one's auxiliaries get the next free numbers
     _same_as_reference(corpus.rules + corpus.rules[:20], corpus.vocabulary)
+    # ... and the same rules in another order: other rules get cached names first
+    _same_as_reference(corpus.rules[20:] + corpus.rules, corpus.vocabulary)
+
+
+def test_a_cached_rule_whose_auxiliary_names_are_taken_is_lowered_again(corpus_of):
+    text = "forall x, y. InPathOf(y, x) -> must Yield(x, y) unless Stopped(x) | CanSee(y, x)"
+    a = corpus_of(("TT-001", text)).rules[0]
+    b = corpus_of(("TT-001", text)).rules[0]  # another rule object with the same id
+    clear_cache()
+    alone = lower([b])
+    both = lower([a, b])  # b's auxiliaries are numbered after a's
+    assert [x.name for x in alone.auxiliaries] == [auxiliary_name("TT-001", n) for n in (1, 2)]
+    assert [x.name for x in both.auxiliaries] == [auxiliary_name("TT-001", n) for n in (1, 2, 3, 4)]
+    assert _everything(both) == _everything(reference.lower([a, b]))
+    assert _everything(lower([b])) == _everything(alone)
+
+
+def test_the_cache_forgets_a_rule_with_the_rule():
+    import gc
+
+    from golsc_rules.ir import program
+
+    vocab = workload_vocabulary()
+    clear_cache()
+    rules = workload_rules(vocab, seed=3)
+    lower(rules, vocab)
+    assert len(program._CACHE) == len(rules)
+    del rules
+    gc.collect()
+    assert not program._CACHE  # the rules are gone, and so are their entries
 
 
 @pytest.mark.parametrize("seed,depth", [(0, 5), (0, 3), (1, 4), (2, 2)])

@@ -11,6 +11,12 @@ what a rule means (docs/semantics.md). API (stable):
     have it: it adds the sort guards described below and checks that negated atoms are
     observable.
 
+    Each rule's clauses and auxiliaries are cached by the identity of the rule and of the
+    vocabulary (both frozen) while those objects live, so lowering the same rules again (every
+    back end lowers them; a new `closure.Engine`) reuses them; the program is the same as a
+    first lowering (tests/test_program.py checks it against a frozen reference copy).
+    ``clear_cache()`` empties the cache (to measure a first lowering).
+
 ``Lit(pred, args, kind, naf=False)``
     ``kind`` is `Kind.OBSERVABLE` (``P(x)``: the scene reports P true),
     `Kind.REPORTED_FALSE` (``~P(x)``: the scene reports P false; ``Lit.name`` is ``"~P"``) or
@@ -51,6 +57,7 @@ from __future__ import annotations
 import gc
 import itertools
 import re
+import weakref
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import Enum
@@ -324,7 +331,7 @@ def _lower(rules: Iterable[Rule], vocab: Vocabulary | None) -> Program:
     sorts = _Sorts(vocab)
     for rule in rules:
         try:
-            rc, ra = _lower_rule(rule, vocab, taken, sorts)
+            rc, ra = _lower_cached(rule, vocab, taken, sorts)
         except GolscError as exc:
             diags.extend(exc.diagnostics)
             continue
@@ -374,6 +381,51 @@ class _Sorts:
             pred = self.vocab.sort_predicate(sort) if self.vocab is not None else camel(sort)
             found = self._guard[(sort, var)] = _lit(pred, (var,), Kind.OBSERVABLE)
         return found
+
+
+# One rule's clauses and auxiliaries, by the identity of the rule and of the vocabulary (both
+# frozen): a process lowers the same rules again and again (the closure engine, the ASP export
+# and the Z3 encoding each lower them; `Engine`s made anew). Entries go with their objects.
+_Entry = tuple[list[Clause], list[Auxiliary]]
+_CACHE: dict[tuple[int, int], _Entry] = {}
+
+
+def _lower_cached(rule: Rule, vocab: Vocabulary | None, taken: set[str], sorts: _Sorts
+                  ) -> _Entry:
+    """`_lower_rule`, from the cache when the rule's auxiliary names are still free (they are
+    the names a rule gets when none of its are taken: the cached ones are those)."""
+    key = (id(rule), id(vocab))
+    hit = _CACHE.get(key)
+    if hit is not None and not any(a.name in taken for a in hit[1]):
+        taken.update(a.name for a in hit[1])
+        return hit
+    out = _lower_rule(rule, vocab, taken, sorts)
+    if hit is None and [a.name for a in out[1]] == [auxiliary_name(rule.id, n + 1)
+                                                     for n in range(len(out[1]))]:
+        _remember(key, rule, vocab, out)
+    return out
+
+
+def _remember(key: tuple[int, int], rule: Rule, vocab: Vocabulary | None, entry: _Entry) -> None:
+    def forget(_: object) -> None:
+        _CACHE.pop(key, None)
+        _REFS.pop(key, None)
+
+    try:  # the references live as long as the entry; the callbacks drop it with its objects
+        refs = (weakref.ref(rule, forget), weakref.ref(vocab, forget) if vocab else None)
+    except TypeError:  # not weakly referable: no cache
+        return
+    _CACHE[key] = entry
+    _REFS[key] = refs
+
+
+_REFS: dict[tuple[int, int], tuple[weakref.ref, weakref.ref | None]] = {}
+
+
+def clear_cache() -> None:
+    """Forget every cached rule lowering (to measure a first lowering, as in a new process)."""
+    _CACHE.clear()
+    _REFS.clear()
 
 
 def _lower_rule(rule: Rule, vocab: Vocabulary | None, taken: set[str], sorts: _Sorts
