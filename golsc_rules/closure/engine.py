@@ -529,32 +529,48 @@ class _Tables:
     driving: frozenset[str]  # predicates of positive body literals
 
 
-def _scan(clauses: tuple[Clause, ...]) -> _Tables:
+_MEMO = "_closure_scan"  # the key of `_clause_scan`'s memo in a clause's __dict__
+
+
+def _clause_scan(c: Clause) -> tuple:
+    """What `_scan` reads of one clause: head name, body names, positive positions, drivers,
+    needs, (name, arity) in order, input names, `not` names. Kept on the clause (frozen, and
+    shared by the programs that lower the same rules, `ir.program`'s cache): a new engine for
+    those rules finds it made."""
+    found = c.__dict__.get(_MEMO)
+    if found is not None:
+        return found
     reported_false, derived = Kind.REPORTED_FALSE, Kind.DERIVED
+    h, body = c.head, c.body
+    hn = "~" + h.pred if h.kind is reported_false else h.pred
+    ns = tuple(["~" + b.pred if b.kind is reported_false else b.pred for b in body])
+    pos = tuple([i for i, b in enumerate(body) if not b.naf])
+    drive = tuple([(i, ns[i]) for i in pos])
+    pairs = ((hn, len(h.args)), *((n, len(b.args)) for b, n in zip(body, ns)))
+    found = (hn, ns, pos, drive, tuple(dict.fromkeys([n for _, n in drive])), pairs,
+             tuple(n for b, n in zip(body, ns) if b.kind is not derived),
+             tuple(n for b, n in zip(body, ns) if b.naf))
+    c.__dict__[_MEMO] = found  # not a field: equality, hashing and repr ignore it
+    return found
+
+
+def _scan(clauses: tuple[Clause, ...]) -> _Tables:
     head, names, positive, needs, drivers = [], [], [], [], []
     arity: dict[str, int] = {}
     inputs: set[str] = set()
     naf: set[str] = set()
     for c in clauses:
-        h, body = c.head, c.body
-        hn = "~" + h.pred if h.kind is reported_false else h.pred
+        hn, ns, pos, drive, need, pairs, ins, nafs = c.__dict__.get(_MEMO) or _clause_scan(c)
         head.append(hn)
-        if hn not in arity:
-            arity[hn] = len(h.args)
-        ns = tuple(["~" + b.pred if b.kind is reported_false else b.pred for b in body])
-        pos = tuple([i for i, b in enumerate(body) if not b.naf])
-        for b, n in zip(body, ns):
-            if n not in arity:
-                arity[n] = len(b.args)
-            if b.kind is not derived:
-                inputs.add(n)
-            if b.naf:
-                naf.add(n)
         names.append(ns)
         positive.append(pos)
-        drive = tuple([(i, ns[i]) for i in pos])
         drivers.append(drive)
-        needs.append(tuple(dict.fromkeys([n for _, n in drive])))
+        needs.append(need)
+        for n, k in pairs:
+            if n not in arity:
+                arity[n] = k
+        inputs.update(ins)
+        naf.update(nafs)
     driving = frozenset(n for ns in needs for n in ns)
     return _Tables(head, names, positive, needs, drivers, arity, frozenset(inputs),
                    frozenset(naf), driving)
@@ -606,9 +622,16 @@ def _membership(clause: Clause, names: tuple[str, ...]
 
 def _existence(clause: Clause) -> Clause:
     """``found :- bound(head args), body``: run on one bound key, it finds whether the body
-    holds for it."""
-    return Clause(Lit(_FOUND, (), Kind.DERIVED),
-                  (Lit(_BOUND, clause.head.args, Kind.DERIVED), *clause.body), clause.rule_id)
+    holds for it. Kept on the clause, as its plans are (`closure.plan`)."""
+    found = clause.__dict__.get(_EXISTENCE)
+    if found is None:
+        found = clause.__dict__[_EXISTENCE] = Clause(
+            Lit(_FOUND, (), Kind.DERIVED),
+            (Lit(_BOUND, clause.head.args, Kind.DERIVED), *clause.body), clause.rule_id)
+    return found
+
+
+_EXISTENCE = "_closure_existence"
 
 
 def compile_program(source: Corpus | Iterable[Rule] | Program,

@@ -225,8 +225,29 @@ def _source(g: _Gen) -> str:
     ])
 
 
+_MEMO = "_closure_plans"  # the key of the plans kept in a clause's __dict__
+
+
+def _memo(clause: Clause) -> dict:
+    """The plans made for a clause, kept on it (frozen, and shared by the programs that lower
+    the same rules: `ir.program`'s cache); a plan depends only on its clause and arguments."""
+    found = clause.__dict__.get(_MEMO)
+    if found is None:
+        found = clause.__dict__[_MEMO] = {}  # not a field: equality and repr ignore it
+    return found
+
+
 def compile_plan(clause: Clause, index: int, driver: int, big: Collection[str] = ()) -> Plan:
     """Compile the clause's join, driven by body literal number `driver` (a positive one)."""
+    memo = _memo(clause)
+    key = ("compiled", index, driver, big)
+    found = memo.get(key)
+    if found is None:
+        found = memo[key] = _compile(clause, index, driver, big)
+    return found
+
+
+def _compile(clause: Clause, index: int, driver: int, big: Collection[str]) -> Plan:
     g = _generate(clause, driver, big)
     src = _source(g)
     scope: dict[str, object] = {"EMPTY": {}}
@@ -239,8 +260,13 @@ def interpret_plan(clause: Clause, index: int, driver: int, big: Collection[str]
     """The same join as `compile_plan`, run by an interpreter of its steps: slower per atom,
     but ready at once (Python's compiler takes ~0.1 ms a plan, more than a small scene needs).
     Same loops in the same order: the same atoms with the same derivations."""
-    ops, slots, n = _steps(clause, driver, big)
-    return Plan(_interpreted(ops, slots, clause.head.name, n), (), "")
+    memo = _memo(clause)
+    key = ("interpreted", driver, big)
+    found = memo.get(key)
+    if found is None:
+        ops, slots, n = _steps(clause, driver, big)
+        found = memo[key] = Plan(_interpreted(ops, slots, clause.head.name, n), (), "")
+    return found
 
 
 def _steps(clause: Clause, driver: int, big: Collection[str]
