@@ -12,8 +12,10 @@ N = 5, 20, 100, 500, 2000 entities and dense variants, it times, interleaved in 
   back in one piece (`model.symbols(shown=True)`); program and facts text made beforehand;
 - clingo, cold: the same plus lowering the rules and writing the program and facts text;
 - ours first and clingo first: the two cold runs with the lowering cache emptied before each
-  (`ir.program.clear_cache()`), as for the first lowering in a new process. In the cold
-  columns both find the rules' lowerings cached (the same rule objects, lowered before).
+  (`ir.program.clear_cache()`), as for the first lowering in a new process. The cold runs come
+  after them: both find the rules' lowerings cached (the same rule objects, lowered before),
+  and ours the engine tables and plans kept on those clauses (`closure.plan`), as when a
+  process compiles rules it has compiled before.
 
 Each warm run follows an untimed run of the same contender, as when a process computes the
 closures of many scenes in a row (a run right after the other contender's finds the CPU caches
@@ -163,6 +165,12 @@ def measure(w: Workload, engine: Engine, n: int, dense: bool, repeat: int) -> Ro
     same = our_atoms(mine) == theirs
     times: dict[str, list[float]] = {"ow": [], "oc": [], "cw": [], "cc": [], "of": [], "cf": []}
     for _ in range(repeat):  # interleaved, so that both see the same machine load
+        clear_cache()  # as in a new process: no rule lowered yet
+        t, first_model = _timed(lambda: clingo_model(clingo_text(w, scene)[0]))
+        times["cf"].append(t)
+        clear_cache()
+        t, first = _timed(lambda: ours(compile_program(w.rules, w.vocab), scene))
+        times["of"].append(t)  # ... and the cold runs below find what it made
         ours(engine, scene)  # each warm run follows one of its own (CPU caches, allocator)
         t, warm = _timed(lambda: ours(engine, scene))
         times["ow"].append(t)
@@ -173,12 +181,6 @@ def measure(w: Workload, engine: Engine, n: int, dense: bool, repeat: int) -> Ro
         times["oc"].append(t)
         t, cold_model = _timed(lambda: clingo_model(clingo_text(w, scene)[0]))
         times["cc"].append(t)
-        clear_cache()  # as in a new process: no rule lowered yet
-        t, first = _timed(lambda: ours(compile_program(w.rules, w.vocab), scene))
-        times["of"].append(t)
-        clear_cache()
-        t, first_model = _timed(lambda: clingo_model(clingo_text(w, scene)[0]))
-        times["cf"].append(t)
         same = same and warm == mine and cold == mine and first == mine \
             and as_atoms(model, names) == theirs and as_atoms(cold_model, names) == theirs \
             and as_atoms(first_model, names) == theirs  # type: ignore[arg-type]

@@ -29,6 +29,7 @@ from golsc_rules.closure.plan import (
     ClauseFn,
     Plan,
     compile_plan,
+    compiled_if_made,
     interpret_plan,
     key_getter,
 )
@@ -263,29 +264,20 @@ class Engine:
         self.vocab = vocab
         self._big = frozenset(vocab.sort_predicate(s) for s in vocab.sorts) if vocab else ()
         self._plans: dict[tuple[int, int], Plan] = {}
-        t = _scan(program.clauses)
+        st = _static(program)
+        t = st.tables
         self._head, self._positive, self._needs, self._drivers = \
             t.head, t.positive, t.needs, t.drivers
         self._arity, self._inputs, self._naf = t.arity, t.inputs, t.naf
-        self._components = _components(program, t.head, t.names)
-        self._names = t.names
+        self._components, self._names, self._derived = st.components, t.names, st.derived
+        self._lazy, self._lazy_clauses = st.lazy, st.lazy_clauses
         # exception clauses whose head binds every variable: their check is membership tests
         self._tests: dict[int, Callable[[Relations, Key], bool] | None] = {}
-        self._derived = frozenset(program.derived)
-        # exception auxiliaries only ever tested with `not`: computed for the keys tested only
-        self._lazy = frozenset(p for p in program.derived
-                               if is_auxiliary(p) and p not in t.driving)
-        self._lazy_clauses: dict[str, list[int]] = {p: [] for p in self._lazy}
-        for i, h in enumerate(self._head):
-            if h in self._lazy:
-                self._lazy_clauses[h].append(i)
         self._fns: dict[tuple[int, int], ClauseFn] = {}  # compiled plans
         # interpreted plans: the driver atoms they have run on, in which closure (a count)
         self._once: dict[tuple[int, int], tuple[ClauseFn, int, int]] = {}
         self._closures = 0
-        self._sorted_preds = {hidden: tuple(sorted(p for p in program.derived
-                                                   if hidden or not is_auxiliary(p)))
-                              for hidden in (False, True)}
+        self._sorted_preds = st.sorted_preds
 
     # ---- public ----------------------------------------------------------------------------
     def closure(self, scene: Scene | Iterable[GroundLiteral | Lit]) -> Closure:
@@ -431,16 +423,19 @@ class Engine:
         of a program run rarely, or never). Driver -1 is the existence plan of an auxiliary's
         clause, its head bound."""
         key = (ci, driver)
+        clause = self.program.clauses[ci] if driver >= 0 else _existence(self.program.clauses[ci])
+        d = max(driver, 0)
+        made = compiled_if_made(clause, ci, d, self._big)
+        if made is not None:  # compiled for this clause before (the same loops): no wait
+            self._fns[key] = made.fn
+            return made.fn
         fn, work, first = self._once.get(key, (None, 0, self._closures))
         if work + size > INTERPRET or first != self._closures:
             self._once.pop(key, None)
-            found = self._fns[key] = self.plan(ci, driver).fn if driver >= 0 else \
-                compile_plan(_existence(self.program.clauses[ci]), ci, 0, self._big).fn
+            found = self._fns[key] = compile_plan(clause, ci, d, self._big).fn
             return found
         if fn is None:
-            clause = self.program.clauses[ci]
-            fn = interpret_plan(clause, ci, driver, self._big).fn if driver >= 0 else \
-                interpret_plan(_existence(clause), ci, 0, self._big).fn
+            fn = interpret_plan(clause, ci, d, self._big).fn
         self._once[key] = (fn, work + size, first)
         return fn
 
@@ -529,6 +524,40 @@ class _Tables:
     driving: frozenset[str]  # predicates of positive body literals
 
 
+@dataclass(frozen=True)
+class _Static:
+    """What an engine reads of its program, whatever the scenes: made once per program and
+    kept on it (frozen; `ir.program` gives the same object when it lowers the same rules
+    again), so a new engine for those rules finds it made. Read only."""
+
+    tables: _Tables
+    components: tuple[_Component, ...]
+    derived: frozenset[str]
+    lazy: frozenset[str]  # exception auxiliaries only ever tested with `not`: on demand
+    lazy_clauses: dict[str, list[int]]
+    sorted_preds: dict[bool, tuple[str, ...]]
+
+
+def _static(program: Program) -> _Static:
+    found = program.__dict__.get(_STATIC)
+    if found is not None:
+        return found
+    t = _scan(program.clauses)
+    lazy = frozenset(p for p in program.derived if is_auxiliary(p) and p not in t.driving)
+    lazy_clauses: dict[str, list[int]] = {p: [] for p in lazy}
+    for i, h in enumerate(t.head):
+        if h in lazy:
+            lazy_clauses[h].append(i)
+    sorted_preds = {hidden: tuple(sorted(p for p in program.derived
+                                         if hidden or not is_auxiliary(p)))
+                    for hidden in (False, True)}
+    found = _Static(t, _components(program, t.head, t.names), frozenset(program.derived), lazy,
+                    lazy_clauses, sorted_preds)
+    program.__dict__[_STATIC] = found  # not a field: equality, hashing and repr ignore it
+    return found
+
+
+_STATIC = "_closure_static"
 _MEMO = "_closure_scan"  # the key of `_clause_scan`'s memo in a clause's __dict__
 
 

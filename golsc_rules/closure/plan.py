@@ -247,6 +247,12 @@ def compile_plan(clause: Clause, index: int, driver: int, big: Collection[str] =
     return found
 
 
+def compiled_if_made(clause: Clause, index: int, driver: int, big: Collection[str] = ()
+                     ) -> Plan | None:
+    """The compiled plan, if one was made for this clause before (by any engine)."""
+    return _memo(clause).get(("compiled", index, driver, big))
+
+
 def _compile(clause: Clause, index: int, driver: int, big: Collection[str]) -> Plan:
     g = _generate(clause, driver, big)
     src = _source(g)

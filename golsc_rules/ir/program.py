@@ -329,18 +329,29 @@ def _lower(rules: Iterable[Rule], vocab: Vocabulary | None) -> Program:
     diags: list[Diagnostic] = []
     taken: set[str] = set()
     sorts = _Sorts(vocab)
+    entries: list[_Entry] = []
     for rule in rules:
         try:
-            rc, ra = _lower_cached(rule, vocab, taken, sorts)
+            entry = _lower_cached(rule, vocab, taken, sorts)
         except GolscError as exc:
             diags.extend(exc.diagnostics)
             continue
-        clauses.extend(rc)
-        auxiliaries.extend(ra)
+        entries.append(entry)
+        clauses.extend(entry[0])
+        auxiliaries.extend(entry[1])
     if diags:
         raise GolscError(diags)
+    # the same entries, in the same order: the program made from them before (same clauses)
+    key = (id(vocab), tuple(map(id, entries)))
+    found = _PROGRAMS.get(key)
+    if found is not None and all(a is b for a, b in zip(found[0], entries)):
+        return found[1]
     strata, components = stratify(clauses)
-    return Program(tuple(clauses), strata, components, tuple(auxiliaries))
+    program = Program(tuple(clauses), strata, components, tuple(auxiliaries))
+    if len(_PROGRAMS) >= 4:  # a few rule sets at a time; the entries are held, so ids stay theirs
+        del _PROGRAMS[next(iter(_PROGRAMS))]
+    _PROGRAMS[key] = (tuple(entries), program)
+    return program
 
 
 class _Sorts:
@@ -420,12 +431,15 @@ def _remember(key: tuple[int, int], rule: Rule, vocab: Vocabulary | None, entry:
 
 
 _REFS: dict[tuple[int, int], tuple[weakref.ref, weakref.ref | None]] = {}
+# whole programs by the entries they were made of (`_lower`)
+_PROGRAMS: dict[tuple[int, tuple[int, ...]], tuple[tuple[_Entry, ...], Program]] = {}
 
 
 def clear_cache() -> None:
     """Forget every cached rule lowering (to measure a first lowering, as in a new process)."""
     _CACHE.clear()
     _REFS.clear()
+    _PROGRAMS.clear()
 
 
 def _lower_rule(rule: Rule, vocab: Vocabulary | None, taken: set[str], sorts: _Sorts
