@@ -519,3 +519,21 @@ def test_membership_checks_of_exceptions_answer_as_their_existence_plans():
             checked += 1
             held += expected
     assert checked > 1000 and held > 0
+
+
+def test_an_engine_for_rules_compiled_before_gives_the_first_engines_closure():
+    """A new engine for the same rule objects reuses the cached lowering, tables and plans
+    (`ir.program`, `closure.plan`): it must give the closure and derivations of an engine made
+    from a first lowering."""
+    from golsc_rules.ir.program import clear_cache
+
+    corpus, _ = load_corpus()
+    clear_cache()
+    first = compile_program(corpus)
+    scene = random_scene(corpus.vocabulary, first.program, random.Random(11), 80)
+    expected = first.closure(scene)
+    again = compile_program(corpus)
+    assert again.program is first.program
+    got = again.closure(scene)
+    assert got.atoms() == expected.atoms()
+    assert got.derivations(hidden=True) == expected.derivations(hidden=True)

@@ -287,3 +287,15 @@ def test_lowering_errors_are_the_reference_errors(corpus_of):
         new, old = raised(lower, rules, None), raised(reference.lower, rules, None)
         assert [(d.code, d.message, d.span) for d in new] == \
             [(d.code, d.message, d.span) for d in old]
+
+
+def test_lowering_the_same_rules_again_gives_the_same_program_object():
+    corpus, _ = load_corpus()
+    clear_cache()
+    first = lower(corpus.rules, corpus.vocabulary)
+    again = lower(corpus.rules, corpus.vocabulary)
+    assert again is first
+    assert lower(corpus.rules[1:], corpus.vocabulary) is not first  # other rules, other program
+    clear_cache()
+    fresh = lower(corpus.rules, corpus.vocabulary)
+    assert fresh is not first and _everything(fresh) == _everything(first)
