@@ -12,6 +12,7 @@ from typing import Annotated, Optional
 import typer
 
 from golsc_rules import __version__
+from golsc_rules.cli.common import EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE, source_lookup
 from golsc_rules.errors import GolscError, Severity
 from golsc_rules.lint import render as lint_render
 from golsc_rules.lint.registry import unknown_selectors
@@ -21,7 +22,6 @@ app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Write, check and use a corpus of formal traffic rules.",
                   context_settings={"help_option_names": ["-h", "--help"]})
 
-EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
 _STATE = {"debug": False}
 
 
@@ -109,7 +109,7 @@ def lint(paths: PathsArg = None, vocab: VocabOpt = None,
     if output_format is LintFormat.text:
         lookup = result.corpus.source
         if diags:
-            typer.echo(lint_render.render_text(diags, _lookup(result)))
+            typer.echo(lint_render.render_text(diags, source_lookup(result.corpus)))
             typer.echo("")
         typer.echo(f"{_count(len(result.corpus.rules), 'rule')} in "
                    f"{_count(len(result.corpus.files), 'file')}: "
@@ -124,26 +124,6 @@ def lint(paths: PathsArg = None, vocab: VocabOpt = None,
         if out:
             typer.echo(out)
     raise typer.Exit(EXIT_FINDINGS if diags else EXIT_CLEAN)
-
-
-def _lookup(result: object):  # type: ignore[no-untyped-def]
-    from golsc_rules.syntax.source import read_source
-
-    corpus = result.corpus  # type: ignore[attr-defined]
-    cache: dict[str, object] = {}
-
-    def find(path: str):  # type: ignore[no-untyped-def]
-        src = corpus.source(path)
-        if src is not None:
-            return src
-        if path not in cache:
-            try:
-                cache[path] = read_source(Path(path), path)
-            except (GolscError, OSError):
-                cache[path] = None
-        return cache[path]
-
-    return find
 
 
 @app.command()

@@ -12,10 +12,15 @@ from typing import Annotated
 
 import typer
 
-from golsc_rules.cli.closure_cmd import RulesOpt, VocabOpt, _print_diagnostics
-from golsc_rules.errors import GolscError, Severity
+from golsc_rules.cli.common import (
+    EXIT_CLEAN,
+    EXIT_FINDINGS,
+    EXIT_USAGE,
+    RulesOpt,
+    VocabOpt,
+    load_corpus_or_exit,
+)
 
-EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
 CHECK_NAMES = ("consistency", "conflicts", "redundancy", "vacuity", "equivalence")
 # R406 (the two forms' IRs differ) is what the equivalence check decides semantically.
 _TOLERATED = frozenset({"R406"})
@@ -50,7 +55,7 @@ def prove(goal: Annotated[str | None, typer.Argument(
     """Check the corpus with Z3. Exit 0 when every check passes, 1 on findings or unknowns."""
     if timeout <= 0 or bound < 1:
         _usage("--timeout must be positive and --bound at least 1")
-    corpus = _corpus(rules, vocab)
+    corpus = load_corpus_or_exit(rules, vocab, _TOLERATED)
     if facts is not None:
         raise typer.Exit(_goal(corpus, facts, goal, output_format.value, timeout))
     if goal is not None:
@@ -79,22 +84,6 @@ def _checks(given: list[str] | None) -> tuple[str, ...]:
     if bad:
         _usage(f"unknown check: {', '.join(bad)}", f"the checks are: {', '.join(CHECK_NAMES)}, all")
     return CHECK_NAMES if "all" in names else tuple(n for n in CHECK_NAMES if n in names)
-
-
-def _corpus(rules: list[Path] | None, vocab: list[Path] | None):  # type: ignore[no-untyped-def]
-    from golsc_rules.ir.corpus import load_corpus
-
-    try:
-        corpus, diags = load_corpus(rules, vocab)
-    except GolscError as exc:
-        _print_diagnostics(exc.diagnostics)
-        raise typer.Exit(EXIT_USAGE) from None
-    errors = [d for d in diags if d.severity == Severity.ERROR and d.code not in _TOLERATED]
-    if errors:
-        typer.echo(f"error: the rules have {len(errors)} errors; run `golsc-rules lint` to see "
-                   "them", err=True)
-        raise typer.Exit(EXIT_FINDINGS)
-    return corpus
 
 
 def _goal(corpus, facts: Path, goal: str | None, output_format: str,  # type: ignore[no-untyped-def]

@@ -1,0 +1,82 @@
+"""What the commands share: exit codes, the --rules/--vocab options, printing diagnostics with
+their source lines, and loading a corpus or a scene or exiting with the right code."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Collection
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated, Optional
+
+import typer
+
+from golsc_rules.errors import Diagnostic, GolscError, Severity
+
+if TYPE_CHECKING:
+    from golsc_rules.ir.corpus import Corpus
+    from golsc_rules.ir.scene import Scene
+    from golsc_rules.syntax.source import Source
+
+EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
+
+RulesOpt = Annotated[Optional[list[Path]], typer.Option(
+    "--rules", help="Rule files or folders (default: the bundled corpus).", show_default=False)]
+VocabOpt = Annotated[Optional[list[Path]], typer.Option(
+    "--vocab", help="Vocabulary files or folders (default: those found with the rules, else the "
+    "bundled vocabulary).", show_default=False)]
+
+
+def source_lookup(corpus: Corpus | None = None) -> Callable[[str], Source | None]:
+    """path -> its source text, for showing the line of a diagnostic (read once, cached)."""
+    from golsc_rules.syntax.source import read_source
+
+    cache: dict[str, Source | None] = {}
+
+    def find(path: str) -> Source | None:
+        src = corpus.source(path) if corpus is not None else None
+        if src is not None:
+            return src
+        if path not in cache:
+            try:
+                cache[path] = read_source(Path(path), path)
+            except (GolscError, OSError):
+                cache[path] = None
+        return cache[path]
+
+    return find
+
+
+def print_diagnostics(diags: list[Diagnostic], corpus: Corpus | None = None) -> None:
+    """Diagnostics with their source lines and carets, to standard error."""
+    from golsc_rules.lint.render import render_text
+
+    typer.echo(render_text(diags, source_lookup(corpus)), err=True)
+
+
+def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]],
+                        tolerated: Collection[str] = ()) -> Corpus:
+    """The corpus, or exit 2 (unreadable paths) or 1 (errors in the rules: run lint)."""
+    from golsc_rules.ir.corpus import load_corpus
+
+    try:
+        corpus, diags = load_corpus(rules, vocab)
+    except GolscError as exc:
+        print_diagnostics(exc.diagnostics)
+        raise typer.Exit(EXIT_USAGE) from None
+    errors = [d for d in diags if d.severity == Severity.ERROR and d.code not in tolerated]
+    if errors:
+        typer.echo(f"error: the rules have {len(errors)} error{'s' if len(errors) != 1 else ''}; "
+                   "run `golsc-rules lint` to see them", err=True)
+        raise typer.Exit(EXIT_FINDINGS)
+    return corpus
+
+
+def load_scene_or_exit(path: Path, corpus: Corpus) -> Scene:
+    """A scene file checked against the corpus's vocabulary, or exit 2 with its diagnostics."""
+    from golsc_rules.ir.corpus import display_path
+    from golsc_rules.ir.scene import load_scene
+
+    scene, diags = load_scene(path, corpus.vocabulary, display_path(path))
+    if scene is None:
+        print_diagnostics(diags or [])
+        raise typer.Exit(EXIT_USAGE)
+    return scene
