@@ -49,12 +49,13 @@ def print_diagnostics(diags: list[Diagnostic], corpus: Corpus | None = None) -> 
     """Diagnostics with their source lines and carets, to standard error."""
     from golsc_rules.lint.render import render_text
 
-    typer.echo(render_text(diags, source_lookup(corpus)), err=True)
+    typer.echo(render_text(sorted(diags, key=Diagnostic.sort_key), source_lookup(corpus)),
+               err=True)
 
 
 def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]],
-                        tolerated: Collection[str] = ()) -> Corpus:
-    """The corpus, or exit 2 (unreadable paths) or 1 (errors in the rules: run lint)."""
+                        tolerated: Collection[str] = (), code: int = EXIT_FINDINGS) -> Corpus:
+    """The corpus, or exit: 2 for unreadable paths; `code` for errors in the rules, shown."""
     from golsc_rules.ir.corpus import load_corpus
 
     try:
@@ -64,9 +65,11 @@ def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]]
         raise typer.Exit(EXIT_USAGE) from None
     errors = [d for d in diags if d.severity == Severity.ERROR and d.code not in tolerated]
     if errors:
-        typer.echo(f"error: the rules have {len(errors)} error{'s' if len(errors) != 1 else ''}; "
-                   "run `golsc-rules lint` to see them", err=True)
-        raise typer.Exit(EXIT_FINDINGS)
+        n = len(errors)
+        typer.echo(f"error: the rules have {n} error{'s' if n != 1 else ''} "
+                   "(`golsc-rules lint` checks them):", err=True)
+        print_diagnostics(errors, corpus)
+        raise typer.Exit(code)
     return corpus
 
 

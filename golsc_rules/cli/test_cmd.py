@@ -9,9 +9,16 @@ from typing import Annotated
 
 import typer
 
-from golsc_rules.errors import Diagnostic, GolscError, Severity, error
-
-EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
+from golsc_rules.cli.common import (
+    EXIT_CLEAN,
+    EXIT_FINDINGS,
+    EXIT_USAGE,
+    RulesOpt,
+    VocabOpt,
+    load_corpus_or_exit,
+    print_diagnostics,
+)
+from golsc_rules.errors import Diagnostic, GolscError, error
 
 
 class TestFormat(str, Enum):
@@ -22,53 +29,20 @@ class TestFormat(str, Enum):
 PathsArg = Annotated[list[Path] | None, typer.Argument(
     help="Test files (*.tests) or folders (default: the bundled suite, corpus/tests).",
     show_default=False)]
-RulesOpt = Annotated[list[Path] | None, typer.Option(
-    "--rules", help="Rule files or folders (default: the bundled corpus).", show_default=False)]
-VocabOpt = Annotated[list[Path] | None, typer.Option(
-    "--vocab", help="Vocabulary files or folders (default: those found with the rules, else the "
-    "bundled vocabulary).", show_default=False)]
-
-
 def register(app: typer.Typer) -> None:
     """Add the `test` command."""
     app.command("test")(test)
 
 
-def _print_diagnostics(diags: list[Diagnostic]) -> None:
-    from golsc_rules.lint.render import render_text
-    from golsc_rules.syntax.source import read_source
-
-    cache: dict[str, object] = {}
-
-    def lookup(path: str):  # type: ignore[no-untyped-def]
-        if path not in cache:
-            try:
-                cache[path] = read_source(Path(path), path)
-            except (GolscError, OSError):
-                cache[path] = None
-        return cache[path]
-
-    typer.echo(render_text(sorted(diags, key=Diagnostic.sort_key), lookup), err=True)
-
-
 def _bad_input(diags: list[Diagnostic]) -> None:
-    _print_diagnostics(diags)
+    print_diagnostics(diags)
     raise typer.Exit(EXIT_USAGE)
 
 
 def _engine(rules: list[Path] | None, vocab: list[Path] | None):  # type: ignore[no-untyped-def]
     from golsc_rules.closure import compile_program
-    from golsc_rules.ir.corpus import load_corpus
 
-    try:
-        corpus, diags = load_corpus(rules, vocab)
-    except GolscError as exc:
-        _bad_input(exc.diagnostics)
-    errors = [d for d in diags if d.severity == Severity.ERROR]
-    if errors:
-        n = len(errors)
-        typer.echo(f"error: the rules have {n} error{'s' if n != 1 else ''}:", err=True)
-        _bad_input(errors)
+    corpus = load_corpus_or_exit(rules, vocab, code=EXIT_USAGE)
     try:
         return corpus, compile_program(corpus)
     except GolscError as exc:
