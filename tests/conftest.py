@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 from hypothesis import HealthCheck, settings
 
+from golsc_rules.errors import Severity
 from golsc_rules.ir.corpus import Corpus, load_corpus
 from golsc_rules.ir.vocabulary import Vocabulary, build_vocabulary
 from golsc_rules.syntax.english import EnglishGrammar, build_english
@@ -181,6 +182,28 @@ def make_corpus(tmp_path: Path):
         counter[0] += 1
         files = {"test.rules": rules} if isinstance(rules, str) else rules
         return write_corpus(tmp_path / f"corpus{counter[0]}", files, vocab, chapters)
+
+    return make
+
+
+def block(rule_id: str, fol: str) -> str:
+    """One rule of the test vocabulary, with a valid citation."""
+    return (f'rule {rule_id} "test rule"\n  handbook "Right-of-way and intersections > test"\n'
+            f"  fol {fol}\n")
+
+
+@pytest.fixture
+def corpus_of(tmp_path: Path):
+    """A loaded corpus of (id, FOL) rules over the test vocabulary (or another), error-free."""
+    counter = [0]
+
+    def make(*rules: tuple[str, str], vocab: str = VOCAB_TEXT) -> Corpus:
+        counter[0] += 1
+        text = "\n".join(block(i, f) for i, f in rules)
+        root = write_corpus(tmp_path / f"c{counter[0]}", {"t.rules": text}, vocab)
+        corpus, diags = load_corpus([root])
+        assert [d for d in diags if d.severity == Severity.ERROR] == []
+        return corpus
 
     return make
 

@@ -9,11 +9,10 @@ import random
 from pathlib import Path
 
 import pytest
-from conftest import VOCAB_TEXT, run_cli, write_corpus
+from conftest import VOCAB_TEXT, block, run_cli, write_corpus
 
 from golsc_rules.closure import compile_program
 from golsc_rules.closure.generate import random_scene, workload_rules, workload_vocabulary
-from golsc_rules.errors import Severity
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.corpus import Corpus, load_corpus
 from golsc_rules.ir.facts import GroundLiteral
@@ -21,26 +20,6 @@ from golsc_rules.ir.program import Kind, Lit, auxiliary_name
 from golsc_rules.ir.rules import Citation, Rule, RuleLogic
 from golsc_rules.ir.scene import Scene, parse_scene
 from golsc_rules.syntax.source import Source
-
-
-def block(rule_id: str, fol: str) -> str:
-    return (f'rule {rule_id} "test rule"\n  handbook "Right-of-way and intersections > test"\n'
-            f"  fol {fol}\n")
-
-
-@pytest.fixture
-def corpus_of(tmp_path: Path):
-    counter = [0]
-
-    def make(*rules: tuple[str, str]) -> Corpus:
-        counter[0] += 1
-        text = "\n".join(block(i, f) for i, f in rules)
-        root = write_corpus(tmp_path / f"c{counter[0]}", {"t.rules": text})
-        corpus, diags = load_corpus([root])
-        assert [d for d in diags if d.severity == Severity.ERROR] == []
-        return corpus
-
-    return make
 
 
 def scene(corpus: Corpus, entities: dict[str, str], facts: list[str]) -> Scene:

@@ -2,38 +2,16 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import lowering_reference as reference
 import pytest
-from conftest import VOCAB_TEXT, raised, write_corpus
+from conftest import VOCAB_TEXT, raised
 
 from golsc_rules.closure.generate import workload_rules, workload_vocabulary
-from golsc_rules.errors import Severity, Span
+from golsc_rules.errors import Span
 from golsc_rules.ir import formula as F
 from golsc_rules.ir.corpus import Corpus, load_corpus
 from golsc_rules.ir.program import Kind, Lit, auxiliary_name, clear_cache, lower
 from golsc_rules.ir.rules import Citation, Rule, RuleLogic
-
-
-def block(rule_id: str, fol: str) -> str:
-    return (f'rule {rule_id} "test rule"\n  handbook "Right-of-way and intersections > test"\n'
-            f"  fol {fol}\n")
-
-
-@pytest.fixture
-def corpus_of(tmp_path: Path):
-    counter = [0]
-
-    def make(*rules: tuple[str, str], vocab: str = VOCAB_TEXT) -> Corpus:
-        counter[0] += 1
-        text = "\n".join(block(i, f) for i, f in rules)
-        root = write_corpus(tmp_path / f"c{counter[0]}", {"t.rules": text}, vocab)
-        corpus, diags = load_corpus([root])
-        assert [d for d in diags if d.severity == Severity.ERROR] == []
-        return corpus
-
-    return make
 
 
 def texts(corpus: Corpus) -> list[str]:
