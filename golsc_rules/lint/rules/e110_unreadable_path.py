@@ -1,6 +1,6 @@
 """E110: a path given to a command cannot be used.
 
-Emitted by `cli/main.py`, `ir/corpus.py`, `ir/scene.py`, `syntax/source.py`; this class
+Emitted by `cli/main.py`, `cli/test_cmd.py`, `ir/corpus.py`, `ir/scene.py`, `syntax/source.py`; this class
 documents the code and makes it selectable (no `check`).
 """
 
