@@ -11,12 +11,16 @@ from collections.abc import Iterable
 
 from golsc_rules.errors import Diagnostic, GolscError, error
 from golsc_rules.ir import formula as F
-from golsc_rules.ir.program import (
+from golsc_rules.ir.program import (  # the helpers the optimisation left unchanged
     Auxiliary,
     Clause,
     Kind,
     Lit,
     Program,
+    _base,
+    _components,
+    _cycle,
+    _unbound,
     auxiliary_name,
 )
 from golsc_rules.ir.rules import Rule
@@ -193,21 +197,6 @@ def _sorted_by(vocab: Vocabulary, conj: Conj, var: str, sort: str) -> bool:
     return False
 
 
-def _base(lit: Lit) -> str:
-    """The vocabulary predicate of a literal (the action of a modal atom)."""
-    if lit.kind is not Kind.DERIVED:
-        return lit.pred
-    for prefix, _ in F.MODAL_PREFIXES:
-        if lit.pred.startswith(prefix):
-            return lit.pred[len(prefix):]
-    return lit.pred
-
-
-def _unbound(rule: Rule, var: str) -> Diagnostic:
-    return error("Q302", f"rule {rule.id}: nothing binds '{var}' in some case of its condition",
-                 rule.span, f"mention '{var}' in every alternative of the condition")
-
-
 # ---- stratification ---------------------------------------------------------------------------
 def stratify(clauses: Iterable[Clause]
              ) -> tuple[tuple[tuple[str, ...], ...], tuple[tuple[str, ...], ...]]:
@@ -237,53 +226,3 @@ def stratify(clauses: Iterable[Clause]
     strata = [sorted(p for i, comp in enumerate(comps) if level[i] == k for p in comp)
               for k in range(max(level, default=-1) + 1)]
     return tuple(tuple(s) for s in strata), tuple(tuple(c) for c in comps)
-
-
-def _cycle(clause: Clause, premise: str, conclusion: str) -> Diagnostic:
-    return error("R414", f"rule {clause.rule_id} concludes {conclusion} unless {premise}, but "
-                 f"{premise} depends on {conclusion}: the exception is not stratified",
-                 clause.span, "write the exception with observable conditions instead")
-
-
-def _components(nodes: list[str], edges: list[tuple[str, str]]) -> list[list[str]]:
-    """Strongly connected components in topological order (iterative Tarjan), members sorted."""
-    succ: dict[str, list[str]] = {n: [] for n in nodes}
-    for a, b in edges:
-        succ[a].append(b)
-    index: dict[str, int] = {}
-    low: dict[str, int] = {}
-    on_stack: set[str] = set()
-    stack: list[str] = []
-    out: list[list[str]] = []
-    for root in sorted(nodes):
-        if root in index:
-            continue
-        work = [(root, iter(sorted(succ[root])))]
-        index[root] = low[root] = len(index)
-        stack.append(root)
-        on_stack.add(root)
-        while work:
-            node, it = work[-1]
-            nxt = next(it, None)
-            if nxt is None:
-                work.pop()
-                if work:
-                    low[work[-1][0]] = min(low[work[-1][0]], low[node])
-                if low[node] == index[node]:
-                    comp = []
-                    while True:
-                        w = stack.pop()
-                        on_stack.discard(w)
-                        comp.append(w)
-                        if w == node:
-                            break
-                    out.append(sorted(comp))
-            elif nxt not in index:
-                index[nxt] = low[nxt] = len(index)
-                stack.append(nxt)
-                on_stack.add(nxt)
-                work.append((nxt, iter(sorted(succ[nxt]))))
-            elif nxt in on_stack:
-                low[node] = min(low[node], index[nxt])
-    out.reverse()  # Tarjan emits sinks first
-    return out
