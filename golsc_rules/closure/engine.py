@@ -443,7 +443,8 @@ class Engine:
         head = self._head[ci]
         if state.owned is not None:
             state.own(head)
-        new = self._fn(ci, driver, len(source))(state.R, state.index, source, ci)
+        new = self._fn(ci, driver, len(source))(  # type: ignore[arg-type]
+            state.R, state.index, source, ci)
         if new and head in state.by_pred:
             state.added(head, new)
         return new
@@ -642,7 +643,7 @@ def _membership(clause: Clause, names: tuple[str, ...]
     def holds(R: Relations, key: Key) -> bool:
         values = (key,) if one else key
         for name, get, naf in tests:
-            if (get(values) in R.get(name, EMPTY)) is naf:
+            if (get(values) in R.get(name, EMPTY)) is naf:  # type: ignore[arg-type]
                 return False
         return True
 

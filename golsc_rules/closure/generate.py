@@ -170,9 +170,10 @@ def workload_vocabulary(n_monadic: int = 60, n_dyadic: int = 40, n_actions: int 
     for s in WORKLOAD_SORTS[1:]:
         sorts[s] = Sort(s, "agent", s, camel(s))
     preds: dict[str, Predicate] = {}
-    for s in sorts.values():
-        preds[s.predicate] = Predicate(s.predicate, "observable", (s.name,),
-                                       Template((0, "is", "a", s.name)), "sort", None, s.name)
+    for sort in sorts.values():
+        preds[sort.predicate] = Predicate(sort.predicate, "observable", (sort.name,),
+                                          Template((0, "is", "a", sort.name)), "sort", None,
+                                          sort.name)
     for i in range(n_monadic):
         preds[f"P{i}"] = Predicate(f"P{i}", "observable", ("agent",), Template((0, f"p{i}")), "-")
     for i in range(n_dyadic):

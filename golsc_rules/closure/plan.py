@@ -98,7 +98,9 @@ class _Gen:
     def pattern(self, args: list[str]) -> tuple[str, list[str], list[int], list[tuple[int, int]]]:
         """Unpack target for values of `args`, binding free ones; equality tests for repeats.
         Also as data: the variable bound by each component (-1: a test) and the tests."""
-        targets, tests, seen = [], [], {}
+        targets: list[str] = []
+        tests: list[str] = []
+        seen: dict[str, str] = {}
         numbers: list[int] = []
         checks: list[tuple[int, int]] = []
         for k, a in enumerate(args):
@@ -141,7 +143,8 @@ def _order(rest: list[Lit], bound: set[str], big: Collection[str]) -> list[Lit]:
     """Greedy join order of the non-driver literals: a literal whose variables are all bound
     first (a test), else the positive one with the smallest (no variable bound yet, unbound
     variables, a sort predicate, position)."""
-    out, todo, bound = [], list(rest), set(bound)
+    out: list[Lit] = []
+    todo, bound = list(rest), set(bound)
     while todo:
         pick = next((lit for lit in todo if bound.issuperset(lit.args)), None)
         if pick is None:

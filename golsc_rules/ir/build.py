@@ -204,7 +204,7 @@ def _quant(scope: _Scope, node: ast.AQuant) -> F.Formula:
 def _flat(kind: type, args: list[F.Formula], span: Span) -> F.Formula:
     flat: list[F.Formula] = []
     for a in args:
-        flat.extend(a.args if isinstance(a, kind) else (a,))  # type: ignore[attr-defined]
+        flat.extend(a.args if isinstance(a, kind) else (a,))  # type: ignore[union-attr, arg-type]
     return flat[0] if len(flat) == 1 else kind(tuple(flat), span)
 
 

@@ -228,7 +228,7 @@ class _Lowering:
                 return [(_lit(f.pred, args, Kind.OBSERVABLE, False, f.span),)]  # type: ignore
             return [(self._atom(f, positive, env),)]  # type: ignore[arg-type]
         if t is F.And or t is F.Or:
-            parts = [self.dnf(a, positive, env) for a in f.args]  # type: ignore[union-attr]
+            parts = [self.dnf(a, positive, env) for a in f.args]  # type: ignore[union-attr, arg-type]
             return _product(parts) if (t is F.And) == positive else _union(parts)
         if t is F.Not:
             return self.dnf(f.arg, not positive, env)  # type: ignore[union-attr]
@@ -475,7 +475,8 @@ def _exceptions(rule: Rule, low: _Lowering, taken: set[str]
     for conj in low.dnf(unless):
         mentioned = {v for lit in conj for v in lit.args}
         groups.setdefault(tuple(v for v in universal if v in mentioned), []).append(conj)
-    clauses, auxes = [], []
+    clauses: list[Clause] = []
+    auxes: list[Auxiliary] = []
     prefix = auxiliary_name(rule.id, 0)[:-1]  # the name without its number
     n = 0
     for args, disjuncts in groups.items():

@@ -14,7 +14,13 @@ from golsc_rules.errors import Diagnostic, GolscError, Span, error
 from golsc_rules.ir.formula import MODAL_PREFIXES, Atom, Modal, Modality
 from golsc_rules.syntax.source import read_source
 from golsc_rules.syntax.vocab import (
-    DisjointDecl, ExclusiveDecl, PredicateDecl, SortDecl, VLit, parse_vocab_file)
+    DisjointDecl,
+    ExclusiveDecl,
+    PredicateDecl,
+    SortDecl,
+    VLit,
+    parse_vocab_file,
+)
 
 _WORD = re.compile(r"^[a-z0-9][a-z0-9'-]*$")
 RESERVED_WORDS = frozenset({"if", "then", "unless", "must", "may", "should"})
@@ -237,7 +243,8 @@ class _Builder:
                 self.sorts[s.name] = Sort(s.name, None, s.noun, s.predicate, s.span)
         on_cycle: list[str] = []
         for s in self.sorts.values():
-            seen, cur = [], s.name
+            seen: list[str] = []
+            cur: str | None = s.name
             while cur is not None and cur not in seen:
                 seen.append(cur)
                 cur = self.sorts[cur].parent

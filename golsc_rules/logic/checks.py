@@ -34,7 +34,8 @@ def consistency(ctx: Context) -> CheckResult:
     inhabited sort: satisfiable, or a minimal unsat core of rules and constraints."""
     start = time.perf_counter()
     enc = Classical(ctx.vocab, ctx.program, ctx.options.timeout, ctx.options.rlimit).build()
-    labels = {str(lit): ("rule", rid) for rid, lit in enc.rule_lit.items()}
+    labels: dict[str, tuple[str, object]] = {str(lit): ("rule", rid)
+                                             for rid, lit in enc.rule_lit.items()}
     labels.update({k: ("constraint", c) for k, (c, _) in enc.constraint_lit.items()})
     lits = [*enc.rule_lit.values(), *(lit for _, lit in enc.constraint_lit.values())]
     ans = check(enc.solver, lits)
@@ -134,7 +135,7 @@ def _matters(g: Grounding, rule_id: str, others: dict[str, z3.BoolRef] | None = 
              ) -> z3.BoolRef:
     """Some scene where the rule derives an atom that no other rule derives (with `others`,
     another rule's support counts only when its literal is assumed)."""
-    cases = []
+    cases: list[z3.BoolRef] = []
     for (rid, key), bodies in g.fires.items():
         if rid != rule_id or not canonical(key[1]):
             continue

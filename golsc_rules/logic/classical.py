@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Iterator
+from typing import TypeAlias
 
 import z3
 
@@ -13,9 +14,15 @@ from golsc_rules.ir.program import Auxiliary, Clause, Kind, Lit, Program
 from golsc_rules.ir.vocabulary import Vocabulary
 from golsc_rules.logic.ground import Key, all_of, any_of
 from golsc_rules.logic.solver import new_solver
-from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, empty_sorts
+from golsc_rules.logic.theory import (
+    Constraint,
+    conclusion_exclusions,
+    derived_heads,
+    empty_sorts,
+    pattern_name,
+)
 
-Value = z3.BoolRef | bool
+Value: TypeAlias = z3.BoolRef | bool
 
 
 class Classical:
@@ -91,7 +98,7 @@ class Classical:
         return self.atom(x.name, args)
 
     def _conj(self, lits: tuple[Lit, ...], env: dict[str, int]) -> Value:
-        parts = []
+        parts: list[Value] = []
         for x in lits:
             v = self.lit(x, env)
             if v is False:
@@ -153,14 +160,10 @@ class Classical:
         names = list(dict.fromkeys(c.left.args + c.right.args))
         for values in itertools.product(range(self.k), repeat=len(names)):
             env = dict(zip(names, values))
-            yield (_name(c.left), tuple(env[a] for a in c.left.args)), \
-                (_name(c.right), tuple(env[a] for a in c.right.args))
+            yield (pattern_name(c.left), tuple(env[a] for a in c.left.args)), \
+                (pattern_name(c.right), tuple(env[a] for a in c.right.args))
 
 
-def _name(p: object) -> str:
-    modality = p.modality
-    pred = p.pred
-    return pred if modality is None else modality.prefix + pred
 
 
 def _negate(v: z3.BoolRef) -> z3.BoolRef:

@@ -16,7 +16,7 @@ from golsc_rules.ir.vocabulary import Pattern, Vocabulary
 from golsc_rules.logic.context import Context
 from golsc_rules.logic.ground import Grounding, Key, all_of, any_of
 from golsc_rules.logic.report import CODES, CheckResult, Finding, Witness, timeout_finding
-from golsc_rules.logic.solver import assume, check, cover
+from golsc_rules.logic.solver import Answer, assume, check, cover
 from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, empty_sorts
 from golsc_rules.logic.verdict import SZS, Verdict
 
@@ -44,7 +44,8 @@ def conflicts(ctx: Context) -> CheckResult:
     used = conclusion_exclusions(ctx.vocab, derived_heads(ctx.program))
     first = check(g.solver, [assume(g.solver, goals.violated(used))]) if pairs else None
     if first is not None and first.result == "unsat":
-        met, unknown = {}, {}  # one check settles every pair
+        met: dict[str, Answer] = {}  # one check settles every pair
+        unknown: dict[str, Answer] = {}
     else:
         formulas = {p.name: goals.pair(p) for p in pairs}
         met, _never, unknown = cover(g.solver, formulas)

@@ -324,7 +324,7 @@ def _recursive(program: Program) -> dict[str, int]:
     """Predicates of recursive components (a cycle of positive dependencies) -> component."""
     self_loops = {c.head.pred for c in program.clauses
                   if any(x.pred == c.head.pred and not x.naf for x in c.body)}
-    out = {}
+    out: dict[str, int] = {}
     for i, comp in enumerate(program.components):
         if len(comp) > 1 or comp[0] in self_loops:
             out.update((p, i) for p in comp)

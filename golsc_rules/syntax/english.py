@@ -74,7 +74,8 @@ def grammar_text(vocab: Vocabulary) -> tuple[str, dict[str, tuple[str, bool]], d
         noun_sorts[name] = sort.name
         noun_alts.append(" ".join(_q(w) for w in sort.noun.split()) + f" -> {name}")
     lines.append("noun: " + "\n    | ".join(noun_alts))
-    pos_alts, head_alts = ["sort_phrase"], []
+    pos_alts: list[str] = ["sort_phrase"]
+    head_alts: list[str] = []
     for i, pred in enumerate(p for p in vocab.predicates.values() if p.sort_of is None):
         name = f"p_{i}"
         rule_preds[name] = (pred.name, pred.kind == "action")
@@ -182,7 +183,7 @@ class _ToAst(Transformer[Token, Any]):
         return (items[0], self._name(items[1]), self._ms(meta))
 
     @v_args(meta=True)
-    def sort_phrase(self, meta: Any, items: list[Any]) -> ast.AAtom:
+    def sort_phrase(self, meta: Any, items: list[Any]) -> ast.AAtom | ast.AAnd:
         subj, sort = items
         atom = ast.AAtom(self.vocab.sort_predicate(sort), (self._subject(subj),), self._ms(meta))
         if isinstance(subj, tuple):

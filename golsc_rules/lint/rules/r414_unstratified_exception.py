@@ -17,7 +17,7 @@ def _modal_names(f: F.Formula | None) -> set[str]:
 
 def dependency_edges(rules: tuple[Rule, ...]) -> list[tuple[str, str, bool, Rule]]:
     """(premise, conclusion, through-an-exception, rule) for every modal premise of every rule."""
-    edges = []
+    edges: list[tuple[str, str, bool, Rule]] = []
     for r in rules:
         heads = {h.name for h in r.logic.heads}
         for head in sorted(heads):
