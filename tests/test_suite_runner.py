@@ -299,6 +299,10 @@ test both "both rules conclude must Stop(v1); each can be named"
     ('test RW-008-x "not a goal"\n  entities v1: vehicle\n  expect Stopped(v1)\n', "E140",
      ":3:10:"),
     ('test RW-008-x "syntax"\n  entities v1 vehicle\n', "E100", ":2:15:"),
+    ('test RW-008-x "goal entity"\n  entities v1: vehicle\n  expect MustStop(v9)\n', "E136",
+     ":3:10:"),
+    ('test RW-008-x "goal sort"\n  entities p1: pedestrian\n  expect MustCreep(p1)\n', "V203",
+     ":3:10:"),
 ])
 def test_bad_case_files_exit_2_with_located_diagnostics(tmp_path, text, code, where):
     r = run_cli("test", planted(tmp_path, text), cwd=tmp_path)

@@ -13,7 +13,7 @@ from golsc_rules.errors import Diagnostic, GolscError, error
 from golsc_rules.ir.corpus import Corpus, display_path
 from golsc_rules.ir.facts import GroundLiteral, from_fol
 from golsc_rules.ir.program import Program, lower
-from golsc_rules.ir.scene import Scene, load_scene
+from golsc_rules.ir.scene import Scene, check_arguments, load_scene
 from golsc_rules.ir.vocabulary import Vocabulary
 from golsc_rules.logic.entail import Entailment, ProofNode, entail
 from golsc_rules.syntax.source import Source
@@ -87,19 +87,9 @@ def _check_goal(lit: GroundLiteral, vocab: Vocabulary, scene: Scene) -> list[Dia
         return [error("E140", f"goal {lit} is not a conclusion: scenes report observables, "
                       "rules conclude duties", lit.span,
                       "ask for a modal atom such as MustYield(v1, p1) or `must Yield(v1, p1)`")]
-    sorts = scene.sorts
-    pred = vocab.predicates[lit.atom.pred]
-    out = []
-    for arg, sort in zip(lit.atom.args, pred.sorts):
-        if arg not in sorts:
-            known = ", ".join(sorted(sorts)) or "none"
-            out.append(error("E136", f"unknown entity {arg!r}: the scene {scene.path} does not "
-                             "declare it", lit.span, f"the scene's entities are: {known}"))
-        elif not vocab.is_subsort(sorts[arg], sort):
-            out.append(error("V203", f"{arg!r} is a {vocab.sorts[sorts[arg]].noun}, but "
-                             f"{lit.atom.pred} needs a {vocab.sorts[sort].noun} here", lit.span,
-                             "ask about an entity of a fitting sort"))
-    return out
+    known = ", ".join(sorted(scene.sorts)) or "none"
+    return check_arguments(vocab, scene.sorts, lit, f"the scene {scene.path} declares: {known}",
+                           "ask about an entity of a fitting sort")
 
 
 def _scene(path: Path, vocab: Vocabulary) -> Scene:

@@ -10,7 +10,7 @@ from pathlib import Path
 from golsc_rules.errors import Diagnostic, GolscError, Span, error
 from golsc_rules.ir.corpus import display_path, find_files
 from golsc_rules.ir.facts import GroundLiteral, from_english, from_fol
-from golsc_rules.ir.scene import Scene, sort_facts, validate_facts
+from golsc_rules.ir.scene import Scene, check_arguments, sort_facts, validate_facts
 from golsc_rules.ir.vocabulary import Vocabulary
 from golsc_rules.syntax.cases import ACase, parse_cases
 from golsc_rules.syntax.english import EnglishGrammar, parse_english_facts
@@ -74,10 +74,8 @@ def build_case(a: ACase, src: Source, vocab: Vocabulary, english: EnglishGrammar
             if lit.modality is None:
                 diags.append(error("E140", f"goal {lit} is not a conclusion", g.literal.span,
                                    "goals are modal atoms such as MustYield(v1, p1)"))
-            for arg in lit.atom.args:
-                if arg not in entities:
-                    diags.append(error("E136", f"unknown entity {arg!r}", g.literal.span,
-                                       "declare it under `entities`"))
+            diags.extend(check_arguments(vocab, entities, lit, "declare it under `entities`",
+                                         "change the entity's sort or the goal"))
             goals.append(Goal(lit, g.expected, tuple(r for r, _ in g.by)))
     if not a.goals:
         diags.append(error("E142", f"test {a.case_id} states no expectation", a.span,

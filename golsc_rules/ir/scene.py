@@ -131,15 +131,23 @@ def _check_fact(vocab: Vocabulary, entities: dict[str, str], lit: GroundLiteral
     if lit.modality is not None or not pred.observable:
         return [error("E135", f"'{lit}' is not an observable fact: scenes report observations, "
                       "rules conclude duties", lit.span, "remove it from the scene")]
+    return check_arguments(vocab, entities, lit)
+
+
+def check_arguments(vocab: Vocabulary, entities: dict[str, str], lit: GroundLiteral,
+                    declare: str = "", fit: str = "change the entity's sort or the fact"
+                    ) -> list[Diagnostic]:
+    """E136 for an argument that is not a declared entity, V203 for one of the wrong sort (a
+    scene's fact, a test case's goal, a `prove` goal). `declare` replaces the help of E136."""
+    pred = vocab.predicates[lit.atom.pred]
     out = []
     for arg, sort in zip(lit.atom.args, pred.sorts):
         if arg not in entities:
-            out.append(error("E136", f"unknown entity {arg!r}", lit.span,
+            out.append(error("E136", f"unknown entity {arg!r}", lit.span, declare or
                              f"declare it in \"entities\", e.g. \"{arg}\": \"{sort}\""))
         elif not vocab.is_subsort(entities[arg], sort):
             out.append(error("V203", f"{arg!r} is {_a(vocab, entities[arg])}, but {pred.name} "
-                             f"needs {_a(vocab, sort)} here", lit.span,
-                             "change the entity's sort or the fact"))
+                             f"needs {_a(vocab, sort)} here", lit.span, fit))
     return out
 
 
