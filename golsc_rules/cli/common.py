@@ -25,11 +25,13 @@ VocabOpt = Annotated[Optional[list[Path]], typer.Option(
     "bundled vocabulary).", show_default=False)]
 
 
-def source_lookup(corpus: Corpus | None = None) -> Callable[[str], Source | None]:
-    """path -> its source text, for showing the line of a diagnostic (read once, cached)."""
+def source_lookup(corpus: Corpus | None = None, sources: dict[str, Source] | None = None
+                  ) -> Callable[[str], Source | None]:
+    """path -> its source text, for showing the line of a diagnostic: the corpus's files, the
+    `sources` given (texts that are not files, like a goal), else read once and cached."""
     from golsc_rules.syntax.source import read_source
 
-    cache: dict[str, Source | None] = {}
+    cache: dict[str, Source | None] = dict(sources or {})
 
     def find(path: str) -> Source | None:
         src = corpus.source(path) if corpus is not None else None
@@ -45,12 +47,13 @@ def source_lookup(corpus: Corpus | None = None) -> Callable[[str], Source | None
     return find
 
 
-def print_diagnostics(diags: list[Diagnostic], corpus: Corpus | None = None) -> None:
+def print_diagnostics(diags: list[Diagnostic], corpus: Corpus | None = None,
+                      sources: dict[str, Source] | None = None) -> None:
     """Diagnostics with their source lines and carets, to standard error."""
     from golsc_rules.lint.render import render_text
 
-    typer.echo(render_text(sorted(diags, key=Diagnostic.sort_key), source_lookup(corpus)),
-               err=True)
+    typer.echo(render_text(sorted(diags, key=Diagnostic.sort_key),
+                           source_lookup(corpus, sources)), err=True)
 
 
 def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]],

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import typer
 
+from golsc_rules.cli.common import print_diagnostics
 from golsc_rules.errors import Diagnostic, GolscError, error
 from golsc_rules.ir.corpus import Corpus, display_path
 from golsc_rules.ir.facts import GroundLiteral, from_fol
@@ -107,20 +108,7 @@ def _program(corpus: Corpus) -> Program:
 
 
 def _usage(diags: list[Diagnostic], sources: dict[str, Source] | None = None) -> int:
-    from golsc_rules.lint.render import render_text as render_diags
-    from golsc_rules.syntax.source import read_source
-
-    known = dict(sources or {})
-
-    def lookup(path: str) -> Source | None:
-        if path not in known:
-            try:
-                known[path] = read_source(Path(path), path)
-            except (GolscError, OSError):
-                return None
-        return known[path]
-
-    typer.echo(render_diags(diags, lookup), err=True)
+    print_diagnostics(diags, sources=sources)
     return EXIT_USAGE
 
 
