@@ -323,3 +323,12 @@ def test_a_stratified_exception_is_fine(make_corpus):
         'rule TS-002 "b"\n  handbook "Pedestrians and crosswalks > X"\n'
         "  fol forall x. EmergencyMode(x) -> must Proceed(x)\n")
     assert lint([root], select=["R414"]).diagnostics == ()
+
+
+def test_a_misspelt_modal_name_gets_a_modal_suggestion(vocab):
+    """`MustYeld` is `Must` + a misspelt action: the hint is `MustYield`, not the bare action."""
+    assert vocab.suggest("MustYeld") == "MustYield"
+    assert vocab.suggest("MustNotYeld") == "MustNotYield"
+    assert vocab.suggest("InPathOff") == "InPathOf"
+    _, _, diags = fol_logic("forall x, y. MustYeld(x, y) -> must Stop(x)", vocab)
+    assert [(d.code, d.help) for d in diags] == [("V201", "did you mean 'MustYield'?")]

@@ -123,6 +123,14 @@ class Vocabulary:
         return self.predicates.get(name)
 
     def suggest(self, name: str, kind: str | None = None) -> str | None:
+        """The declared name closest to a misspelt one; a misspelt modal name (`MustYeld`)
+        gets a modal name (`MustYield`)."""
+        if kind is None:
+            for prefix, _ in MODAL_PREFIXES:
+                if name.startswith(prefix) and len(name) > len(prefix):
+                    action = self.suggest(name[len(prefix):], "action")
+                    if action is not None:
+                        return prefix + action
         names = [p.name for p in self.predicates.values() if kind is None or p.kind == kind]
         found = difflib.get_close_matches(name, names, n=1, cutoff=0.6)
         if not found:
