@@ -124,11 +124,13 @@ class Vocabulary:
 
     def suggest(self, name: str, kind: str | None = None) -> str | None:
         """The declared name closest to a misspelt one; a misspelt modal name (`MustYeld`)
-        gets a modal name (`MustYield`)."""
+        gets a modal name (`MustYield`), but a modality on an observable (`MustStopped`) gets
+        the observable."""
         if kind is None:
             for prefix, _ in MODAL_PREFIXES:
-                if name.startswith(prefix) and len(name) > len(prefix):
-                    action = self.suggest(name[len(prefix):], "action")
+                rest = name[len(prefix):]
+                if name.startswith(prefix) and rest and rest not in self.predicates:
+                    action = self.suggest(rest, "action")
                     if action is not None:
                         return prefix + action
         names = [p.name for p in self.predicates.values() if kind is None or p.kind == kind]
