@@ -40,6 +40,7 @@ from golsc_rules.ir.rules import Rule
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
 
+GIVEN = "given"  # the rule id of a derived atom that was given as a fact
 Key = object  # a value (arity 1), a tuple of values, or () (arity 0)
 Relations = dict[str, dict]
 
@@ -237,9 +238,13 @@ class Closure:
             return None
         if is_auxiliary(lit.pred):
             self._complete()
-        found = self._state.R.get(lit.pred, {}).get(to_key(lit.args))
-        if found is None:
+        rel = self._state.R.get(lit.pred, {})
+        key = to_key(lit.args)
+        if key not in rel:
             return None
+        found = rel[key]
+        if found is None:  # given as a fact (`Engine.closure` of derived atoms): no rule
+            return Derivation(Lit(lit.pred, lit.args, Kind.DERIVED), GIVEN, (), ())
         if isinstance(found, int):  # every clause variable is in the head
             clause = self.engine.program.clauses[found]
             env = dict(zip(clause.head.args, lit.args))
@@ -281,7 +286,10 @@ class Engine:
 
     # ---- public ----------------------------------------------------------------------------
     def closure(self, scene: Scene | Iterable[GroundLiteral | Lit]) -> Closure:
-        """Cn(scene + rules): the perfect model, with one derivation per derived atom."""
+        """Cn(scene + rules): the perfect model, with one derivation per derived atom.
+
+        Derived atoms among the facts (deductions received from a roadside unit) are taken as
+        given: rules chain from them, and their derivation names the rule `GIVEN`."""
         return self._compute(tuple(scene.facts if isinstance(scene, Scene) else scene))
 
     def extend(self, closure: Closure, new_facts: Iterable[GroundLiteral | Lit]) -> Closure:
@@ -410,6 +418,10 @@ class Engine:
                     inputs[name][key] = None
         for pred in self.program.derived:
             inputs[pred] = {}
+        for f in facts:  # derived atoms given as facts (deductions received from elsewhere)
+            if type(f) is Lit and f.kind is Kind.DERIVED and f.pred in inputs \
+                    and not is_auxiliary(f.pred):
+                inputs[f.pred].setdefault(to_key(f.args), None)
         return _State(inputs, self._arity)
 
     def _fn(self, ci: int, driver: int, size: int) -> ClauseFn:

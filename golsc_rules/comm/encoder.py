@@ -1,0 +1,319 @@
+"""The goal-oriented semantic encoder (`eq:goal-ib`) and the baselines behind one interface.
+
+Uplink (`eq:uplink-selection`): a vehicle's candidates are the observable atoms of its view
+(sort facts included). Downlink (`eq:downlink-selection`): the roadside unit's candidates are
+the duties of its closure that name the receiving vehicle. Strategies:
+
+- ``semantic``: greedy over single atoms and grounding bundles by gain per bit until k atoms,
+  lazily re-scored (a unit's stale gain is recomputed when it reaches the top), ties broken by
+  the units' atoms in a fixed order. The gain is the drop of the objective: ``gamma-s`` (the
+  paper's: minimise H_s(phi | e_hat), `eq:semantic-entropy-reduction`, unweighted, exactly as
+  written) or ``distortion`` (minimise sum_h w_h |c(h | e_hat) - t_h|, t_h the sender's own
+  verdict: 1 where its closure proves h, else its own c(h | e)).
+- ``uniform``: k atoms drawn uniformly (seeded); ``premise``: atoms whose predicate occurs in a
+  rule's premises first, in a seeded random order, then the rest; ``full``: everything, no
+  budget; ``none``: nothing.
+"""
+
+from __future__ import annotations
+
+import heapq
+import random
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from golsc_rules.comm.message import Code, atom_text, sort_key
+from golsc_rules.inductive.hypotheses import RuleModel, duty_weight, subject_entities
+from golsc_rules.inductive.model import Evidence, Prior, RuleScore, WmcCache, score_rule
+from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary
+from golsc_rules.ir.vocabulary import Vocabulary
+
+STRATEGIES = ("semantic", "uniform", "premise", "full", "none")
+OBJECTIVES = ("distortion", "gamma-s")
+FAMILIES = ("activation", "generalization")
+PRIORS = ("symmetric", "calibrated")
+
+
+@dataclass(frozen=True)
+class Options:
+    """The semantic encoder's options (every choice of probability-model.md, kept)."""
+
+    objective: str = "distortion"
+    family: str = "activation"
+    prior: Prior = field(default_factory=Prior)
+    bundles: bool = True
+
+
+@dataclass(frozen=True)
+class Unit:
+    """A candidate: one atom, or the evidence atoms grounding one rule's premises."""
+
+    atoms: tuple[Lit, ...]
+    rule_id: str | None = None
+
+    @property
+    def key(self) -> tuple:
+        return tuple(sort_key(a) for a in self.atoms)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One greedy choice: the atoms it added, its gain per bit and its bits."""
+
+    atoms: tuple[Lit, ...]
+    rule_id: str | None
+    gain_per_bit: float
+    bits: int
+
+
+@dataclass(frozen=True)
+class Selection:
+    """An encoder's message and how it was chosen."""
+
+    atoms: tuple[Lit, ...]
+    bits: int
+    steps: tuple[Step, ...] = ()
+    gamma_s: float | None = None  # H_s(phi) - H_s(phi | message), never clipped
+
+
+# ---- knowledge as evidence ---------------------------------------------------------------------
+def evidence_values(atoms: Sequence[Lit], vocab: Vocabulary
+                    ) -> dict[tuple[str, tuple[str, ...]], bool]:
+    """Reported truth values, with the sort predicates an entity's sort rules out (a pedestrian
+    is not a vehicle: the vocabulary's `disjoint` declarations) reported false."""
+    values: dict[tuple[str, tuple[str, ...]], bool] = {}
+    by_pred = {vocab.sort_predicate(s): s for s in vocab.sorts}
+    for a in atoms:
+        if a.kind is Kind.DERIVED:
+            continue
+        values[(a.pred, a.args)] = a.kind is Kind.OBSERVABLE
+        sort = by_pred.get(a.pred)
+        if sort is not None and a.kind is Kind.OBSERVABLE:
+            for other, pred in ((s, vocab.sort_predicate(s)) for s in vocab.sorts):
+                if not vocab.compatible(sort, other):
+                    values.setdefault((pred, a.args), False)
+    return values
+
+
+def entities_of(atoms: Sequence[Lit]) -> tuple[str, ...]:
+    return tuple(sorted({x for a in atoms for x in a.args}))
+
+
+class Scorer:
+    """The hypotheses of one sender (rule x subject) and their probabilities on a message.
+
+    The rules in play are those with a premise (other than a sort guard) over a predicate of
+    the sender's knowledge: any other rule's hypotheses are moved by sort facts alone.
+    """
+
+    def __init__(self, models: Sequence[RuleModel], vocab: Vocabulary, knowledge: Sequence[Lit],
+                 proved: Mapping[str, set[str]], options: Options,
+                 cache: WmcCache | None = None) -> None:
+        self.vocab, self.options = vocab, options
+        self.cache = cache or WmcCache()
+        self.entities = entities_of(knowledge)
+        sorts_preds = {vocab.sort_predicate(s) for s in vocab.sorts}
+        known = {a.pred for a in knowledge} - sorts_preds
+        sorts = _entity_sorts(knowledge, vocab)
+        self.models = tuple(m for m in models if (m.predicates - sorts_preds) & known)
+        self.subjects = {m.rule_id: subject_entities(m, sorts, vocab) for m in self.models}
+        self.models = tuple(m for m in self.models if self.subjects[m.rule_id])
+        self.weights = {m.rule_id: (np.full(len(self.subjects[m.rule_id]), m.weight)
+                                    if options.objective == "distortion"
+                                    else np.ones(len(self.subjects[m.rule_id])))
+                        for m in self.models}
+        self.by_pred: dict[str, list[int]] = {}
+        for i, m in enumerate(self.models):
+            for p in m.predicates:
+                self.by_pred.setdefault(p, []).append(i)
+        own = self.beliefs(knowledge)
+        self.targets = {m.rule_id: np.array(
+            [1.0 if s in proved.get(m.rule_id, set()) else b
+             for s, b in zip(self.subjects[m.rule_id], own[m.rule_id])])
+            for m in self.models}
+
+    def beliefs(self, atoms: Sequence[Lit], only: Sequence[int] | None = None
+                ) -> dict[str, np.ndarray]:
+        """c(h | atoms) for the hypotheses of every rule in play (or of `only`)."""
+        ev = Evidence(self.entities, evidence_values(atoms, self.vocab))
+        chosen = self.models if only is None else [self.models[i] for i in only]
+        return {m.rule_id: self._value(score_rule(m, ev, self.options.prior,
+                                                  self.subjects[m.rule_id], self.cache))
+                for m in chosen}
+
+    def _value(self, s: RuleScore) -> np.ndarray:
+        if self.options.family == "generalization":
+            return np.full(len(s.subjects), s.generalization)
+        return s.activation
+
+    def rule_loss(self, rule_id: str, c: np.ndarray) -> float:
+        """The rule's part of the objective (lower is better)."""
+        w = self.weights[rule_id]
+        if self.options.objective == "gamma-s":
+            return float(np.sum(w * c * (1.0 - c)))
+        return float(np.sum(w * np.abs(c - self.targets[rule_id])))
+
+    def affected(self, atoms: Sequence[Lit]) -> list[int]:
+        """The rules in play whose language holds a predicate of the atoms (or, for a sort
+        fact, any sort predicate: disjoint sorts are reported false with it)."""
+        preds = {a.pred for a in atoms}
+        sort_preds = {self.vocab.sort_predicate(s) for s in self.vocab.sorts}
+        if preds & sort_preds:
+            preds |= sort_preds
+        return sorted({i for p in preds for i in self.by_pred.get(p, ())})
+
+
+def _entity_sorts(knowledge: Sequence[Lit], vocab: Vocabulary) -> dict[str, str]:
+    """The most specific sort each entity is known to have (from its sort facts)."""
+    by_pred = {vocab.sort_predicate(s): s for s in vocab.sorts}
+    out: dict[str, str] = {}
+    for a in knowledge:
+        s = by_pred.get(a.pred)
+        if s is not None and a.kind is Kind.OBSERVABLE:
+            e = a.args[0]
+            if e not in out or vocab.is_subsort(s, out[e]):
+                out[e] = s
+    return out
+
+
+# ---- units ------------------------------------------------------------------------------------
+def bundles(program: Program, knowledge: Sequence[Lit], sort_preds: frozenset[str]
+            ) -> tuple[Unit, ...]:
+    """Grounding bundles: for each clause and each grounding of its variables over the
+    knowledge's entities, the knowledge atoms matching its premises (at least two atoms, one of
+    them not a sort guard; partial bundles included)."""
+    have = set(knowledge)
+    by_name: dict[str, list[Lit]] = {}
+    for a in knowledge:
+        by_name.setdefault(a.name, []).append(a)
+    ents = entities_of(knowledge)
+    found: dict[tuple, Unit] = {}
+    for c in program.clauses:
+        if is_auxiliary(c.head.pred):
+            continue
+        for env in _bindings(c, by_name, ents, sort_preds):
+            atoms = [g for g in (_ground(lit, env) for lit in c.body
+                                 if not lit.naf and lit.kind is not Kind.DERIVED) if g in have]
+            atoms = list(dict.fromkeys(atoms))
+            if len(atoms) >= 2 and any(a.pred not in sort_preds for a in atoms):
+                unit = Unit(tuple(sorted(atoms, key=sort_key)), c.rule_id)
+                found.setdefault(unit.key, unit)
+    return tuple(found[k] for k in sorted(found))
+
+
+def _ground(lit: Lit, env: Mapping[str, str]) -> Lit:
+    return Lit(lit.pred, tuple(env[a] for a in lit.args), lit.kind)
+
+
+def _bindings(c: Clause, by_name: Mapping[str, list[Lit]], ents: Sequence[str],
+              sort_preds: frozenset[str]) -> list[dict[str, str]]:
+    """Bindings of the clause's variables in which some non-sort premise matches an atom."""
+    variables = c.variables
+    out: dict[tuple[str, ...], dict[str, str]] = {}
+    for lit in c.body:
+        if lit.naf or lit.kind is Kind.DERIVED or lit.pred in sort_preds:
+            continue
+        for a in by_name.get(lit.name, ()):
+            env = dict(zip(lit.args, a.args))
+            if any(env[v] != x for v, x in zip(lit.args, a.args)):  # R(x, x) on R(a, b)
+                continue
+            free = [v for v in variables if v not in env]
+            for fill in _product(free, ents):
+                full = {**env, **fill}
+                out.setdefault(tuple(full[v] for v in variables), full)
+    return [out[k] for k in sorted(out)]
+
+
+def _product(free: Sequence[str], ents: Sequence[str]) -> list[dict[str, str]]:
+    envs: list[dict[str, str]] = [{}]
+    for v in free:
+        envs = [{**e, v: x} for e in envs for x in ents]
+    return envs
+
+
+def sort_predicates(vocab: Vocabulary) -> frozenset[str]:
+    """The vocabulary's sort predicates (sort guards: not premises of note on their own)."""
+    return frozenset(vocab.sort_predicate(s) for s in vocab.sorts)
+
+
+# ---- selection --------------------------------------------------------------------------------
+def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: int,
+           code: Code) -> Selection:
+    """Lazy greedy by gain per bit until k atoms (or no candidate is left)."""
+    chosen: list[Lit] = []
+    have: set[Lit] = set()
+    current = scorer.beliefs([])
+    base_h = sum(scorer.rule_loss(r, c) for r, c in current.items())
+    loss = {r: scorer.rule_loss(r, c) for r, c in current.items()}
+    pool = list(dict.fromkeys([Unit((a,)) for a in sorted(candidates, key=sort_key)]
+                              + list(units)))
+    heap: list[tuple[float, tuple, int, int]] = []
+    for i, u in enumerate(pool):
+        heap.append((-_gain(scorer, u, chosen, have, loss, code), u.key, i, 0))
+    heapq.heapify(heap)
+    steps: list[Step] = []
+    while heap and len(chosen) < k:
+        neg, key, i, at = heapq.heappop(heap)
+        unit = pool[i]
+        new = [a for a in unit.atoms if a not in have]
+        if not new or len(new) > k - len(chosen):
+            continue
+        if at != len(steps):  # stale: re-score against the current message
+            heapq.heappush(heap, (-_gain(scorer, unit, chosen, have, loss, code), key, i,
+                                  len(steps)))
+            continue
+        chosen += new
+        have.update(new)
+        affected = scorer.affected(new)
+        updated = scorer.beliefs(chosen, affected)
+        for r, c in updated.items():
+            loss[r] = scorer.rule_loss(r, c)
+        steps.append(Step(tuple(new), unit.rule_id, -neg, code.length(new)))
+    final = sum(loss.values())
+    gamma = None
+    if scorer.options.objective == "gamma-s":
+        gamma = base_h - final
+    return Selection(tuple(chosen), code.length(chosen), tuple(steps), gamma)
+
+
+def _gain(scorer: Scorer, unit: Unit, chosen: list[Lit], have: set[Lit],
+          loss: Mapping[str, float], code: Code) -> float:
+    new = [a for a in unit.atoms if a not in have]
+    if not new:
+        return float("-inf")
+    affected = scorer.affected(new)
+    if not affected:
+        return 0.0
+    after = scorer.beliefs(chosen + new, affected)
+    drop = sum(loss[r] - scorer.rule_loss(r, c) for r, c in after.items())
+    return drop / code.length(new)
+
+
+def random_pick(candidates: Sequence[Lit], k: int, seed: str) -> tuple[Lit, ...]:
+    """`uniform`: k of the candidates, drawn uniformly with a seeded generator."""
+    ordered = sorted(candidates, key=sort_key)
+    rng = random.Random(seed)
+    return tuple(rng.sample(ordered, min(k, len(ordered))))
+
+
+def premise_pick(candidates: Sequence[Lit], k: int, seed: str, premises: set[str]
+                 ) -> tuple[Lit, ...]:
+    """`premise`: atoms whose predicate occurs in some rule's premises first (seeded order)."""
+    ordered = sorted(candidates, key=sort_key)
+    rng = random.Random(seed)
+    rng.shuffle(ordered)
+    first = [a for a in ordered if a.name in premises]
+    rest = [a for a in ordered if a.name not in premises]
+    return tuple((first + rest)[:k])
+
+
+def premise_names(program: Program) -> set[str]:
+    """The program predicates (``P``, ``~P``, duties) that occur in some rule's premises."""
+    return {lit.name for c in program.clauses if not is_auxiliary(c.head.pred)
+            for lit in c.body if not lit.naf}
+
+
+def describe(atoms: Sequence[Lit]) -> list[str]:
+    return [atom_text(a) for a in atoms]

@@ -1,0 +1,280 @@
+"""Local languages, observation cubes and the grouping of Q-types by membership pattern.
+
+A hypothesis is scored in its own local language (probability-model.md section 1): the
+predicate slots of the predicates it mentions, over the ordered pair (x1, x2)
+(`eq:predicate-slots`), or over x1 alone for a one-variable hypothesis. A Q-type is an
+assignment of every slot (`def:q-sentence`): K = 2^T of them, far too many to list once T
+passes 16. Everything the model needs depends on a type only through the observation cubes
+(`eq:observation-cube`) that contain it and through the sentences scored, so types are grouped:
+`partition` splits the slots that the cubes fix by a decision tree into *leaves*, cubes of
+types that lie in exactly the same observation cubes; slots no cube fixes stay free inside a
+leaf. Probabilities of a sentence within a leaf are weighted model counts (`wmc`) under
+independent slot rates (1/2 each for the symmetric prior, the calibrated base rates otherwise).
+
+Cubes are tuples of ``(slot, value)`` pairs sorted by slot: a conjunction of slot literals.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections import Counter
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+Cube = tuple[tuple[int, bool], ...]
+Slot = tuple[str, tuple[int, ...]]  # predicate and argument positions: (1,), (2,), (1, 2), (2, 1)
+
+PAIR_PATTERNS: dict[int, tuple[tuple[int, ...], ...]] = {1: ((1,), (2,)), 2: ((1, 2), (2, 1))}
+SINGLE_PATTERNS: dict[int, tuple[tuple[int, ...], ...]] = {1: ((1,),), 2: ((1, 1),)}
+
+
+@dataclass(frozen=True)
+class Term:
+    """``body & ~(e_1 | e_2 | ...)``: one clause of a rule with its exceptions, over slots."""
+
+    body: Cube
+    exceptions: tuple[Cube, ...] = ()
+
+
+@dataclass(frozen=True)
+class Language:
+    """The slots of a local language, and whether it is the pair language (x1, x2)."""
+
+    slots: tuple[Slot, ...]
+    pair: bool
+    index: Mapping[Slot, int] = field(init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "index", {s: i for i, s in enumerate(self.slots)})
+
+    @property
+    def T(self) -> int:
+        """The number of predicate slots (`eq:predicate-slots`)."""
+        return len(self.slots)
+
+    @classmethod
+    def of(cls, predicates: Mapping[str, int], pair: bool, used: frozenset[Slot] = frozenset()
+           ) -> Language:
+        """The local language of predicates (name -> arity): every slot of each predicate,
+        and any other pattern `used` (a reflexive ``R(x1, x1)``)."""
+        patterns = PAIR_PATTERNS if pair else SINGLE_PATTERNS
+        slots = {(p, pos) for p in predicates for pos in patterns.get(predicates[p], ())}
+        return cls(tuple(sorted(slots | used)), pair)
+
+
+def observation_cubes(lang: Language, entities: Sequence[str],
+                      values: Mapping[tuple[str, tuple[str, ...]], bool]
+                      ) -> tuple[tuple[tuple[str, ...], ...], tuple[Cube, ...]]:
+    """Every observation (ordered pair of distinct entities, or entity) and its cube.
+
+    `values` maps a ground atom ``(pred, args)`` to its reported truth value. M = n(n - 1) pairs
+    (or n entities) whatever the evidence holds: a pair with no literal has the empty cube.
+    """
+    if lang.pair:
+        keys = tuple(itertools.permutations(entities, 2))
+    else:
+        keys = tuple((e,) for e in entities)
+    return keys, tuple(_cube(lang, key, values) for key in keys)
+
+
+def _cube(lang: Language, key: tuple[str, ...],
+          values: Mapping[tuple[str, tuple[str, ...]], bool]) -> Cube:
+    out = []
+    for i, (pred, pos) in enumerate(lang.slots):
+        v = values.get((pred, tuple(key[p - 1] for p in pos)))
+        if v is not None:
+            out.append((i, v))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
+class Partition:
+    """Leaves of types with one membership pattern across the distinct observation cubes.
+
+    ``leaves[l]``: the slot literals a leaf fixes (its types are every completion of the free
+    slots); ``member[l, c]``: the leaf lies inside distinct cube ``c``; ``cubes[c]`` and
+    ``mult[c]``: the distinct cubes and how many observations have each.
+    """
+
+    T: int
+    leaves: tuple[Cube, ...]
+    member: np.ndarray
+    cubes: tuple[Cube, ...]
+    mult: np.ndarray
+
+    @property
+    def log2_sizes(self) -> np.ndarray:
+        """log2 of the number of types in each leaf."""
+        return np.array([self.T - len(leaf) for leaf in self.leaves], dtype=float)
+
+
+def distinct(cubes: Sequence[Cube]) -> tuple[tuple[Cube, ...], np.ndarray, np.ndarray]:
+    """The distinct cubes in order of first appearance, their multiplicities, and the index of
+    each observation's cube."""
+    order: dict[Cube, int] = {}
+    which = np.empty(len(cubes), dtype=np.intp)
+    for t, c in enumerate(cubes):
+        which[t] = order.setdefault(c, len(order))
+    counts = Counter(which.tolist())
+    mult = np.array([counts[i] for i in range(len(order))], dtype=float)
+    return tuple(order), mult, which
+
+
+def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray) -> Partition:
+    """Split the types by membership in `cubes` (a decision tree on the slots they fix).
+
+    A node is a partial assignment with the cubes it has not yet decided; a leaf decides
+    every cube. Branching takes the first unassigned slot of the first undecided cube, so the
+    leaves come out in one fixed order.
+    """
+    leaves: list[Cube] = []
+    inside: list[tuple[int, ...]] = []
+    lits = [dict(c) for c in cubes]
+    stack: list[tuple[dict[int, bool], tuple[int, ...], tuple[int, ...]]] = [
+        ({}, tuple(range(len(cubes))), ())]
+    while stack:
+        assign, undecided, ins = stack.pop()
+        still = []
+        ins_l = list(ins)
+        for c in undecided:
+            verdict = _decide(lits[c], assign)
+            if verdict is None:
+                still.append(c)
+            elif verdict:
+                ins_l.append(c)
+        if not still:
+            leaves.append(tuple(sorted(assign.items())))
+            inside.append(tuple(ins_l))
+            continue
+        slot = next(s for s in sorted(lits[still[0]]) if s not in assign)
+        for v in (False, True):  # popped True first
+            stack.append(({**assign, slot: v}, tuple(still), tuple(ins_l)))
+    member = np.zeros((len(leaves), len(cubes)), dtype=bool)
+    for li, ins_c in enumerate(inside):
+        member[li, list(ins_c)] = True
+    return Partition(T, tuple(leaves), member, tuple(cubes), np.asarray(mult, dtype=float))
+
+
+def _decide(cube: dict[int, bool], assign: dict[int, bool]) -> bool | None:
+    """True: every type of the node is in the cube; False: none is; None: not yet decided."""
+    open_ = False
+    for s, v in cube.items():
+        a = assign.get(s)
+        if a is None:
+            open_ = True
+        elif a != v:
+            return False
+    return None if open_ else True
+
+
+# ---- weighted model counting ------------------------------------------------------------------
+def cube_mass(cube: Cube, rates: np.ndarray) -> float:
+    """The probability of a cube under independent slot rates (rates[s] = P(slot s true))."""
+    out = 1.0
+    for s, v in cube:
+        out *= rates[s] if v else 1.0 - rates[s]
+    return out
+
+
+def wmc(terms: Sequence[Term], given: Cube, rates: np.ndarray) -> float:
+    """P(t_1 | t_2 | ... | given) under independent slot rates: inclusion-exclusion over the
+    terms (a rule has at most a few clauses), each conjunction of terms a single term."""
+    g = dict(given)
+    total = 0.0
+    for r in range(1, len(terms) + 1):
+        sign = 1.0 if r % 2 else -1.0
+        for combo in itertools.combinations(terms, r):
+            total += sign * _term_probability(_conjoin(combo), g, rates)
+    return min(1.0, max(0.0, total))
+
+
+def _conjoin(terms: Sequence[Term]) -> Term | None:
+    body: dict[int, bool] = {}
+    for t in terms:
+        for s, v in t.body:
+            if body.setdefault(s, v) != v:
+                return None
+    exc = tuple(dict.fromkeys(e for t in terms for e in t.exceptions))
+    return Term(tuple(sorted(body.items())), exc)
+
+
+def _term_probability(term: Term | None, given: dict[int, bool], rates: np.ndarray) -> float:
+    """P(body & no exception | given): the body's free literals times the probability that
+    no exception holds, exceptions split into components that share no slot."""
+    if term is None:
+        return 0.0
+    fixed = dict(given)
+    p = 1.0
+    for s, v in term.body:
+        a = fixed.get(s)
+        if a is None:
+            p *= rates[s] if v else 1.0 - rates[s]
+            fixed[s] = v
+        elif a != v:
+            return 0.0
+    residual = []
+    for e in term.exceptions:
+        rest = _residual(e, fixed)
+        if rest is None:
+            continue
+        if not rest:
+            return 0.0
+        residual.append(rest)
+    for comp in _components(residual):
+        p *= _none_holds(tuple(comp), rates)
+    return p
+
+
+def _residual(cube: Cube, fixed: dict[int, bool]) -> Cube | None:
+    """The cube's literals not yet decided; None if `fixed` contradicts it."""
+    out = []
+    for s, v in cube:
+        a = fixed.get(s)
+        if a is None:
+            out.append((s, v))
+        elif a != v:
+            return None
+    return tuple(out)
+
+
+def _components(cubes: list[Cube]) -> list[list[Cube]]:
+    """Group cubes that share slots (transitively)."""
+    groups: list[tuple[set[int], list[Cube]]] = []
+    for c in cubes:
+        slots = {s for s, _ in c}
+        joined = [g for g in groups if g[0] & slots]
+        merged_slots, merged = set(slots), [c]
+        for g in joined:
+            merged_slots |= g[0]
+            merged += g[1]
+            groups.remove(g)
+        groups.append((merged_slots, merged))
+    return [g[1] for g in groups]
+
+
+def _none_holds(cubes: tuple[Cube, ...], rates: np.ndarray) -> float:
+    """P(no cube holds), Shannon expansion on the most shared slot."""
+    if not cubes:
+        return 1.0
+    if len(cubes) == 1:
+        return 1.0 - cube_mass(cubes[0], rates)
+    counts = Counter(s for c in cubes for s, _ in c)
+    slot = min(counts, key=lambda s: (-counts[s], s))
+    out = 0.0
+    for v in (True, False):
+        rest: list[Cube] = []
+        dead = False
+        for c in cubes:
+            r = _residual(c, {slot: v})
+            if r is None:
+                continue
+            if not r:
+                dead = True
+                break
+            rest.append(r)
+        if not dead:
+            w = rates[slot] if v else 1.0 - rates[slot]
+            out += w * float(np.prod([_none_holds(tuple(g), rates) for g in _components(rest)]))
+    return out

@@ -1,0 +1,186 @@
+"""The random-support Dirichlet-Categorical model of one rule's local language, on evidence.
+
+`score_rule` takes a `RuleModel`, ground evidence and a `Prior`, and returns the posterior
+existence dials (`eq:rsdc-D3`, self-consistent `rem:rsdc-selfconsistency`), the soft counts
+(`eq:rsdc-equalsplit`), the marginal probability of the evidence (`eq:rsdc-softmarg`, and
+exactly by `eq:rsdc-expectation` for complete observations in a small language), the
+probability of each subject's activation (probability-model.md section 7.3) and of the rule as
+a generalization (`eq:rsdc-genpost`). Types are handled in leaves of one membership pattern
+(`language.partition`), never one by one.
+
+Priors: ``symmetric`` (the paper's: every Q-type has weight 1/K, every slot rate 1/2) and
+``calibrated`` (Carnap's lambda-gamma system: type weights gamma_i = product of per-slot base
+rates, estimated from recorded rounds by ``golsc-rules calibrate``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.special import gammaln
+
+from golsc_rules.inductive.exact import log_marginal_exact
+from golsc_rules.inductive.hypotheses import RuleModel
+from golsc_rules.inductive.language import (
+    Cube,
+    Partition,
+    cube_mass,
+    distinct,
+    observation_cubes,
+    partition,
+    wmc,
+)
+from golsc_rules.inductive.support import Dials, solve_dials
+
+Values = Mapping[tuple[str, tuple[str, ...]], bool]
+
+EXACT_MAX_T = 12  # [slots] the exact marginal enumerates 2^T type counts up to this size
+
+
+@dataclass(frozen=True)
+class Prior:
+    """Hyperparameters: Carnap's lambda, the Beta(a, b) existence dials, slot base rates."""
+
+    name: str = "symmetric"
+    lam: float = 2.0  # total prior pseudo-count [choice]
+    a: float = 1.0
+    b: float = 1.0
+    rates: Mapping[str, float] = field(default_factory=dict)  # predicate -> P(true); calibrated
+    source: tuple[str, ...] = ()
+
+    @property
+    def rho0(self) -> float:
+        return self.a / (self.a + self.b)
+
+    def slot_rates(self, model: RuleModel) -> np.ndarray:
+        """P(slot true) for each slot of the rule's language (1/2 when not calibrated)."""
+        return np.array([self.rates.get(p, 0.5) for p, _ in model.language.slots], dtype=float)
+
+
+@dataclass(frozen=True)
+class Evidence:
+    """The entities of the scene (fixing M) and the reported truth values of ground atoms."""
+
+    entities: tuple[str, ...]
+    values: Values
+
+
+@dataclass(frozen=True)
+class RuleScore:
+    """The model of one rule on one piece of evidence."""
+
+    rule_id: str
+    subjects: tuple[str, ...]
+    activation: np.ndarray  # per subject
+    generalization: float  # c(forall (A -> C) | e), eq:rsdc-genpost
+    dials: Dials
+    M: int
+    leaves: int
+    log_c_mean_width: float  # eq:rsdc-softmarg
+    log_c_exact: float | None  # eq:rsdc-expectation, complete observations in small languages
+
+
+class WmcCache:
+    """P(antecedent | leaf) per rule and leaf (restricted to the slots the antecedent uses)."""
+
+    def __init__(self) -> None:
+        self._found: dict[tuple[str, str, Cube], tuple[float, float]] = {}
+
+    def get(self, model: RuleModel, prior: Prior, leaf: Cube, rates: np.ndarray
+            ) -> tuple[float, float]:
+        used = model.slots_used
+        key = (model.rule_id, prior.name, tuple(x for x in leaf if x[0] in used))
+        found = self._found.get(key)
+        if found is None:
+            uniform = wmc(model.terms, key[2], np.full(len(rates), 0.5))
+            weighted = uniform if prior.name == "symmetric" else wmc(model.terms, key[2], rates)
+            found = self._found[key] = (uniform, weighted)
+        return found
+
+
+def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Sequence[str],
+               cache: WmcCache | None = None, exact: bool = False) -> RuleScore:
+    """The posterior of the rule's hypotheses (one per subject) given the evidence."""
+    cache = cache or WmcCache()
+    lang = model.language
+    entities = tuple(dict.fromkeys((*evidence.entities, *subjects)))
+    keys, cubes = observation_cubes(lang, entities, evidence.values)
+    uniq, mult, which = distinct(cubes)
+    part = partition(lang.T, uniq, mult)
+    M = len(keys)
+    log2_sizes = part.log2_sizes
+    fixed = np.array([len(c) for c in uniq], dtype=float)
+    # log(1 - 1/|B_c|) for each distinct cube, |B_c| = 2^(T - fixed)
+    log_keep = np.log1p(-np.exp2(fixed - lang.T))
+    finite = np.isfinite(log_keep)
+    log_miss = part.member[:, finite].astype(float) @ (mult[finite] * log_keep[finite])
+    log_miss[part.member[:, ~finite].any(axis=1)] = -np.inf  # inside a complete observation
+    dials = solve_dials(np.exp2(log2_sizes), log_miss, prior.rho0, prior.lam, M)
+    rho = dials.rho_post
+    # the leaf's total soft count: sum over its types of m~_i (eq:rsdc-equalsplit)
+    leaf_fixed = lang.T - log2_sizes
+    soft = (part.member * np.exp2(fixed[None, :] - leaf_fixed[:, None])) @ mult
+    rates = prior.slot_rates(model)
+    gamma = np.array([cube_mass(leaf, rates) for leaf in part.leaves])
+    omega = dials.w_bar / 2.0 ** lang.T  # mean width as a fraction of K
+    pa = np.array([cache.get(model, prior, leaf, rates) for leaf in part.leaves]).reshape(-1, 2)
+    prior_w = prior.lam * gamma / omega if omega > 0 else np.zeros_like(gamma)
+    W = rho * (soft + prior_w)
+    WA = rho * (soft * pa[:, 0] + prior_w * pa[:, 1])
+    num = part.member.T.astype(float) @ WA
+    den = part.member.T.astype(float) @ W
+    p_cube = np.divide(num, den, out=np.zeros_like(num), where=den > 0)
+    p_obs = np.clip(p_cube[which], 0.0, 1.0)
+    activation = _activation(keys, p_obs, subjects)
+    return RuleScore(model.rule_id, tuple(subjects), activation,
+                     _generalization(part, pa[:, 0], rho, log2_sizes), dials, M,
+                     len(part.leaves), _log_c_mean_width(part, soft, log2_sizes, dials, prior, M),
+                     _log_c_exact(part, uniq, mult, lang.T, prior) if exact else None)
+
+
+def _activation(keys: Sequence[tuple[str, ...]], p_obs: np.ndarray, subjects: Sequence[str]
+                ) -> np.ndarray:
+    """c(some pair (e, b) satisfies A) = 1 - prod_b (1 - p_(e,b)), per subject e."""
+    log_none = dict.fromkeys(subjects, 0.0)
+    for key, p in zip(keys, p_obs):
+        if key[0] in log_none:
+            log_none[key[0]] += float(np.log1p(-p)) if p < 1.0 else -np.inf
+    return np.array([-np.expm1(log_none[s]) for s in subjects], dtype=float)
+
+
+def _generalization(part: Partition, p_antecedent: np.ndarray, rho: np.ndarray,
+                    log2_sizes: np.ndarray) -> float:
+    """eq:rsdc-genpost for forall (A -> C): F = types with A and not C. C (the duty) is never
+    observed, so half of each leaf's A-types are forbidden; no forbidden type is uniquely
+    observed, and c = prod_{i in F} (1 - rho_post_i)."""
+    f = np.exp2(log2_sizes - 1.0) * p_antecedent
+    with np.errstate(divide="ignore"):
+        log_c = float(np.sum(np.where(f > 0, f * np.log1p(-np.minimum(rho, 1.0)), 0.0)))
+    return float(np.exp(log_c)) if np.isfinite(log_c) else 0.0
+
+
+def _log_c_mean_width(part: Partition, soft: np.ndarray, log2_sizes: np.ndarray,
+                      dials: Dials, prior: Prior, M: int) -> float:
+    """eq:rsdc-softmarg, grouped: every type of a leaf has the same soft count."""
+    if M == 0:
+        return 0.0
+    sizes = np.exp2(log2_sizes)
+    per_type = soft / sizes
+    lam_bar = dials.lam_bar
+    seen = per_type > 0
+    terms = sizes[seen] * (np.log(prior.rho0) + gammaln(per_type[seen] + lam_bar)
+                           - gammaln(lam_bar))
+    return float(gammaln(prior.lam) - gammaln(prior.lam + M) + np.sum(terms))
+
+
+def _log_c_exact(part: Partition, cubes: Sequence[Cube], mult: np.ndarray, T: int,
+                 prior: Prior) -> float | None:
+    """eq:rsdc-expectation when every observation is complete (|B_t| = 1) and T is small."""
+    if T > EXACT_MAX_T or any(len(c) != T for c in cubes):
+        return None
+    counts = np.zeros(2 ** T)
+    for c, m in zip(cubes, mult):
+        counts[sum(1 << s for s, v in c if v)] += m
+    return float(log_marginal_exact(counts, prior.rho0, prior.lam))
