@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import heapq
 import random
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,6 +27,7 @@ import numpy as np
 from golsc_rules.comm.message import Code, atom_text, sort_key
 from golsc_rules.inductive.hypotheses import RuleModel, duty_weight, subject_entities
 from golsc_rules.inductive.model import Evidence, Prior, RuleScore, WmcCache, score_rule
+from golsc_rules.inductive.support import DialsNotConverged
 from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary
 from golsc_rules.ir.vocabulary import Vocabulary
 
@@ -110,14 +111,19 @@ class Scorer:
 
     def __init__(self, models: Sequence[RuleModel], vocab: Vocabulary, knowledge: Sequence[Lit],
                  proved: Mapping[str, set[str]], options: Options,
-                 cache: WmcCache | None = None) -> None:
+                 cache: WmcCache | None = None,
+                 prove: Callable[[Sequence[Lit]], Mapping[str, set[str]]] | None = None) -> None:
+        self.prove = prove
         self.vocab, self.options = vocab, options
         self.cache = cache or WmcCache()
         self.entities = entities_of(knowledge)
         sorts_preds = {vocab.sort_predicate(s) for s in vocab.sorts}
         known = {a.pred for a in knowledge} - sorts_preds
         sorts = _entity_sorts(knowledge, vocab)
-        self.models = tuple(m for m in models if (m.predicates - sorts_preds) & known)
+        self.models = tuple(m for m in models if (m.body_predicates - sorts_preds) & known)
+        self.sort_preds = sorts_preds
+        self.unscored: set[str] = set()  # rules whose dials did not converge (reported)
+        self._memo: dict[tuple, np.ndarray] = {}
         self.subjects = {m.rule_id: subject_entities(m, sorts, vocab) for m in self.models}
         self.models = tuple(m for m in self.models if self.subjects[m.rule_id])
         self.weights = {m.rule_id: (np.full(len(self.subjects[m.rule_id]), m.weight)
@@ -137,11 +143,35 @@ class Scorer:
     def beliefs(self, atoms: Sequence[Lit], only: Sequence[int] | None = None
                 ) -> dict[str, np.ndarray]:
         """c(h | atoms) for the hypotheses of every rule in play (or of `only`)."""
-        ev = Evidence(self.entities, evidence_values(atoms, self.vocab))
+        values = evidence_values(atoms, self.vocab)
         chosen = self.models if only is None else [self.models[i] for i in only]
-        return {m.rule_id: self._value(score_rule(m, ev, self.options.prior,
-                                                  self.subjects[m.rule_id], self.cache))
-                for m in chosen}
+        out = {}
+        for m in chosen:
+            preds = m.predicates
+            local = {k: v for k, v in values.items() if k[0] in preds}
+            key = (m.rule_id, tuple(sorted(local.items())))
+            found = self._memo.get(key)
+            if found is None:
+                found = self._memo[key] = self._score(m, local)
+            out[m.rule_id] = found
+        if self.prove is not None and atoms:
+            for rid, subjects in self.prove(atoms).items():
+                if rid in out and (self.options.family == "activation"):
+                    hit = [i for i, e in enumerate(self.subjects[rid]) if e in subjects]
+                    if hit:
+                        out[rid] = out[rid].copy()
+                        out[rid][hit] = 1.0
+        return out
+
+    def _score(self, m: RuleModel, values: dict[tuple[str, tuple[str, ...]], bool]
+               ) -> np.ndarray:
+        """A rule's hypotheses on evidence restricted to its language (memoised by it)."""
+        try:
+            return self._value(score_rule(m, Evidence(self.entities, values), self.options.prior,
+                                          self.subjects[m.rule_id], self.cache))
+        except DialsNotConverged:
+            self.unscored.add(m.rule_id)
+            return np.zeros(len(self.subjects[m.rule_id]))
 
     def _value(self, s: RuleScore) -> np.ndarray:
         if self.options.family == "generalization":
@@ -155,13 +185,12 @@ class Scorer:
             return float(np.sum(w * c * (1.0 - c)))
         return float(np.sum(w * np.abs(c - self.targets[rule_id])))
 
-    def affected(self, atoms: Sequence[Lit]) -> list[int]:
-        """The rules in play whose language holds a predicate of the atoms (or, for a sort
-        fact, any sort predicate: disjoint sorts are reported false with it)."""
-        preds = {a.pred for a in atoms}
-        sort_preds = {self.vocab.sort_predicate(s) for s in self.vocab.sorts}
-        if preds & sort_preds:
-            preds |= sort_preds
+    def affected(self, atoms: Sequence[Lit], before: Sequence[Lit] = ()) -> list[int]:
+        """The rules in play whose language holds a predicate whose values the atoms change
+        (a sort fact also reports the disjoint sorts false)."""
+        old = evidence_values(before, self.vocab)
+        new = evidence_values(list(before) + list(atoms), self.vocab)
+        preds = {k[0] for k, v in new.items() if old.get(k) != v}
         return sorted({i for p in preds for i in self.by_pred.get(p, ())})
 
 
@@ -241,14 +270,18 @@ def sort_predicates(vocab: Vocabulary) -> frozenset[str]:
 # ---- selection --------------------------------------------------------------------------------
 def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: int,
            code: Code) -> Selection:
-    """Lazy greedy by gain per bit until k atoms (or no candidate is left)."""
+    """Lazy greedy by gain per bit until k atoms (or no candidate is left).
+
+    A sort fact is not a unit on its own [choice]: it travels in the bundles of the premises it
+    guards (alone it moves every rule's hypotheses a little and none decisively)."""
     chosen: list[Lit] = []
     have: set[Lit] = set()
     current = scorer.beliefs([])
     base_h = sum(scorer.rule_loss(r, c) for r, c in current.items())
     loss = {r: scorer.rule_loss(r, c) for r, c in current.items()}
-    pool = list(dict.fromkeys([Unit((a,)) for a in sorted(candidates, key=sort_key)]
-                              + list(units)))
+    sort_preds = scorer.sort_preds
+    singles = [Unit((a,)) for a in sorted(candidates, key=sort_key) if a.pred not in sort_preds]
+    pool = list(dict.fromkeys(singles + list(units)))
     heap: list[tuple[float, tuple, int, int]] = []
     for i, u in enumerate(pool):
         heap.append((-_gain(scorer, u, chosen, have, loss, code), u.key, i, 0))
@@ -266,7 +299,7 @@ def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: 
             continue
         chosen += new
         have.update(new)
-        affected = scorer.affected(new)
+        affected = scorer.affected(new, chosen[:-len(new)])
         updated = scorer.beliefs(chosen, affected)
         for r, c in updated.items():
             loss[r] = scorer.rule_loss(r, c)
@@ -283,7 +316,7 @@ def _gain(scorer: Scorer, unit: Unit, chosen: list[Lit], have: set[Lit],
     new = [a for a in unit.atoms if a not in have]
     if not new:
         return float("-inf")
-    affected = scorer.affected(new)
+    affected = scorer.affected(new, chosen)
     if not affected:
         return 0.0
     after = scorer.beliefs(chosen + new, affected)

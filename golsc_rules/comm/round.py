@@ -131,14 +131,20 @@ def select_uplink(ctx: Context, knowledge: Sequence[Lit], strategy: str, k: int 
     elif strategy == "premise":
         atoms = enc.premise_pick(cands, k, seed, set(ctx.premises))
     else:
-        own = ctx.engine.closure(list(knowledge))
-        proved: dict[str, set[str]] = {}
-        for d in own.derivations():
-            proved.setdefault(d.rule_id, set()).add(d.atom.args[0])
-        scorer = enc.Scorer(ctx.models, ctx.corpus.vocabulary, cands, proved, options, ctx.cache)
+        scorer = enc.Scorer(ctx.models, ctx.corpus.vocabulary, cands,
+                            proved_by(ctx, knowledge), options, ctx.cache,
+                            lambda atoms: proved_by(ctx, atoms))
         units = enc.bundles(ctx.engine.program, cands, ctx.sort_preds) if options.bundles else ()
         return enc.greedy(scorer, cands, units, k, code)
     return enc.Selection(atoms, code.length(list(atoms)))
+
+
+def proved_by(ctx: Context, atoms: Sequence[Lit]) -> dict[str, set[str]]:
+    """rule id -> the subjects (first head argument) of the duties it derives from the atoms."""
+    proved: dict[str, set[str]] = {}
+    for d in ctx.engine.closure(list(atoms)).derivations():
+        proved.setdefault(d.rule_id, set()).add(d.atom.args[0])
+    return proved
 
 
 def select_downlink(ctx: Context, rsu: Closure, vehicle: str, uplink: Sequence[Lit],

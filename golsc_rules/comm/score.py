@@ -16,7 +16,7 @@ import numpy as np
 from golsc_rules.comm import encoder as enc
 from golsc_rules.comm.fusion import fuse
 from golsc_rules.comm.message import as_lit, atom_text, code_for, sort_key
-from golsc_rules.comm.round import Context, leaves, select_uplink
+from golsc_rules.comm.round import Context, leaves, proved_by, select_uplink
 from golsc_rules.inductive.content import semantic_entropy
 from golsc_rules.inductive.model import Evidence, score_rule
 from golsc_rules.ir.rounds import Round
@@ -54,11 +54,8 @@ def score_vehicle(ctx: Context, rnd: Round, vehicle: str, k: int, options: enc.O
                   ) -> ScoreReport:
     vocab = ctx.corpus.vocabulary
     knowledge = sorted(dict.fromkeys(as_lit(f) for f in rnd.view(vehicle)), key=sort_key)
-    own = ctx.engine.closure(list(knowledge))
-    proved: dict[str, set[str]] = {}
-    for d in own.derivations():
-        proved.setdefault(d.rule_id, set()).add(d.atom.args[0])
-    scorer = enc.Scorer(ctx.models, vocab, knowledge, proved, options, ctx.cache)
+    scorer = enc.Scorer(ctx.models, vocab, knowledge, proved_by(ctx, knowledge), options,
+                        ctx.cache, lambda atoms: proved_by(ctx, atoms))
     ev0 = Evidence(scorer.entities, {})
     ev = Evidence(scorer.entities, enc.evidence_values(knowledge, vocab))
     hyps = []

@@ -39,7 +39,7 @@ def log_rising(a: npt.ArrayLike, m: npt.ArrayLike) -> FloatArray:
     Parameters
     ----------
     a : array_like
-        Base, ``a > 0``.
+        Base, finite and ``a > 0``.
     m : array_like
         Number of factors, ``m >= 0``; fractional ``m`` (soft counts) is allowed. Broadcast
         against `a`.
@@ -55,8 +55,8 @@ def log_rising(a: npt.ArrayLike, m: npt.ArrayLike) -> FloatArray:
     """
     a_arr = np.asarray(a, dtype=float)
     m_arr = np.asarray(m, dtype=float)
-    if np.any(~(a_arr > 0)):
-        raise ValueError("log_rising: the base a must be > 0")
+    if not np.all(np.isfinite(a_arr) & (a_arr > 0)):
+        raise ValueError("log_rising: the base a must be finite and > 0")
     if np.any(~(m_arr >= 0)):
         raise ValueError("log_rising: the number of factors m must be >= 0")
     out = np.where(m_arr == 0, 0.0, gammaln(a_arr + m_arr) - gammaln(a_arr))

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 
 from golsc_rules.inductive.language import Cube, Language, Term
 from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary
@@ -38,11 +39,16 @@ class RuleModel:
     weight: float
     dropped: int  # exception disjuncts outside the pair language
 
-    @property
+    @cached_property
     def predicates(self) -> frozenset[str]:
         return frozenset(p for p, _ in self.language.slots)
 
-    @property
+    @cached_property
+    def body_predicates(self) -> frozenset[str]:
+        """The predicates of the premises (exceptions left out)."""
+        return frozenset(self.language.slots[s][0] for t in self.terms for s, _ in t.body)
+
+    @cached_property
     def slots_used(self) -> frozenset[int]:
         """The slots the antecedent mentions."""
         return frozenset(s for t in self.terms for c in (t.body, *t.exceptions) for s, _ in c)
@@ -141,5 +147,11 @@ def _cube(lang: Language, lits: list[tuple[Lit, tuple[int, ...]]]) -> Cube | Non
 
 def subject_entities(model: RuleModel, sorts: Mapping[str, str], vocab: Vocabulary
                      ) -> tuple[str, ...]:
-    """The entities a hypothesis of the rule can be about: those of the subject's sort."""
-    return tuple(e for e, s in sorts.items() if vocab.is_subsort(s, model.subject_sort))
+    """The entities a hypothesis of the rule can be about: those of the subject's sort that
+    some clause's sort guards on x1 (``Vehicle(x1)``) do not rule out."""
+    by_pred = {vocab.sort_predicate(s): s for s in vocab.sorts}
+    guards = [[by_pred[model.language.slots[i][0]] for i, v in t.body
+               if v and model.language.slots[i][1] == (1,) and model.language.slots[i][0] in by_pred]
+              for t in model.terms]
+    return tuple(e for e, s in sorts.items() if vocab.is_subsort(s, model.subject_sort)
+                 and any(all(vocab.compatible(s, g) for g in gs) for gs in guards))

@@ -72,21 +72,44 @@ def observation_cubes(lang: Language, entities: Sequence[str],
     `values` maps a ground atom ``(pred, args)`` to its reported truth value. M = n(n - 1) pairs
     (or n entities) whatever the evidence holds: a pair with no literal has the empty cube.
     """
+    preds = {p for p, _ in lang.slots}
+    mono: dict[tuple[int, str], list[tuple[int, bool]]] = {}  # (position, entity) -> literals
+    duo: dict[tuple[str, str], list[tuple[int, bool]]] = {}  # (a, b) -> literals
+    where = lang.index
+    for (pred, args), v in values.items():
+        if pred not in preds:
+            continue
+        if len(args) == 1:
+            for p in (1, 2):
+                s = where.get((pred, (p,)))
+                if s is not None:
+                    mono.setdefault((p, args[0]), []).append((s, v))
+        elif len(args) == 2:
+            _dyadic(where, pred, args, v, mono, duo)
     if lang.pair:
         keys = tuple(itertools.permutations(entities, 2))
+        cubes = tuple(tuple(sorted(mono.get((1, a), []) + mono.get((2, b), [])
+                                   + duo.get((a, b), []))) for a, b in keys)
     else:
         keys = tuple((e,) for e in entities)
-    return keys, tuple(_cube(lang, key, values) for key in keys)
+        cubes = tuple(tuple(sorted(mono.get((1, e), []))) for e in entities)
+    return keys, cubes
 
 
-def _cube(lang: Language, key: tuple[str, ...],
-          values: Mapping[tuple[str, tuple[str, ...]], bool]) -> Cube:
-    out = []
-    for i, (pred, pos) in enumerate(lang.slots):
-        v = values.get((pred, tuple(key[p - 1] for p in pos)))
-        if v is not None:
-            out.append((i, v))
-    return tuple(out)
+def _dyadic(where: Mapping[Slot, int], pred: str, args: tuple[str, ...], v: bool,
+            mono: dict[tuple[int, str], list[tuple[int, bool]]],
+            duo: dict[tuple[str, str], list[tuple[int, bool]]]) -> None:
+    a, b = args
+    if a == b:  # reflexive slots R(x1, x1), R(x2, x2)
+        for p, pos in ((1, (1, 1)), (2, (2, 2))):
+            s = where.get((pred, pos))
+            if s is not None:
+                mono.setdefault((p, a), []).append((s, v))
+        return
+    for key, pos in (((a, b), (1, 2)), ((b, a), (2, 1))):
+        s = where.get((pred, pos))
+        if s is not None:
+            duo.setdefault(key, []).append((s, v))
 
 
 @dataclass(frozen=True)

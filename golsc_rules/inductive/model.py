@@ -113,7 +113,8 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     log2_sizes = part.log2_sizes
     fixed = np.array([len(c) for c in uniq], dtype=float)
     # log(1 - 1/|B_c|) for each distinct cube, |B_c| = 2^(T - fixed)
-    log_keep = np.log1p(-np.exp2(fixed - lang.T))
+    with np.errstate(divide="ignore"):  # a complete observation: log(1 - 1) = -inf
+        log_keep = np.log1p(-np.exp2(fixed - lang.T))
     finite = np.isfinite(log_keep)
     log_miss = part.member[:, finite].astype(float) @ (mult[finite] * log_keep[finite])
     log_miss[part.member[:, ~finite].any(axis=1)] = -np.inf  # inside a complete observation
@@ -156,7 +157,7 @@ def _generalization(part: Partition, p_antecedent: np.ndarray, rho: np.ndarray,
     observed, so half of each leaf's A-types are forbidden; no forbidden type is uniquely
     observed, and c = prod_{i in F} (1 - rho_post_i)."""
     f = np.exp2(log2_sizes - 1.0) * p_antecedent
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):
         log_c = float(np.sum(np.where(f > 0, f * np.log1p(-np.minimum(rho, 1.0)), 0.0)))
     return float(np.exp(log_c)) if np.isfinite(log_c) else 0.0
 

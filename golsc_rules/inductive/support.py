@@ -294,16 +294,16 @@ class DialsNotConverged(ArithmeticError):
 
 @dataclass(frozen=True, eq=False)
 class Dials:
-    """The solved posterior dials of groups of types at the self-consistent mean width.
+    r"""The solved posterior dials of groups of types at the self-consistent mean width.
 
     Attributes
     ----------
     w_bar : float
-        Mean support width :math:`\\bar w` (eq:rsdc-barm) at which the dials were evaluated.
+        Mean support width :math:`\bar w` (eq:rsdc-barm) at which the dials were evaluated.
     lam_bar : float
-        :math:`\\bar\\lambda = \\lambda / \\bar w`.
+        :math:`\bar\lambda = \lambda / \bar w`.
     q_M : float
-        eq:rsdc-qN at :math:`\\bar\\lambda` (1 when M = 0, 0 when degenerate).
+        eq:rsdc-qN at :math:`\bar\lambda` (1 when M = 0, 0 when degenerate).
     rho_unobs : float or ndarray
         eq:rsdc-D3: the dial of a type in no cube; per group when the prior is per group.
     rho_post : ndarray
@@ -311,7 +311,7 @@ class Dials:
     iterations : int
         Width updates performed (0 when M = 0).
     degenerate : bool
-        True at the degenerate fixed point :math:`\\bar w \\le 1` (spec section 6).
+        True at the degenerate fixed point :math:`\bar w \le 1` (spec section 6).
     """
 
     w_bar: float
@@ -335,6 +335,8 @@ class _Groups:
     miss_sizes: FloatArray   # sizes_g (1 - o_g)
     floor: float         # width with every unobserved dial at 0 (q_M = 0)
     w0: float            # K * rho0
+    shared_rho: float | None   # the dial when all groups share it (the fast path)
+    miss_total: float    # sum_g sizes_g (1 - o_g)
 
 
 def _groups(sizes: npt.ArrayLike, log_miss: npt.ArrayLike, rho: npt.ArrayLike) -> _Groups:
@@ -351,17 +353,42 @@ def _groups(sizes: npt.ArrayLike, log_miss: npt.ArrayLike, rho: npt.ArrayLike) -
     miss_sizes = size_arr * miss
     seen_width = float(size_arr @ seen)
     floor = seen_width + float(miss_sizes @ (rho_g >= 1))
+    shared = float(rho_g[0]) if np.all(rho_g == rho_g[0]) else None
     return _Groups(size_arr, rho_g, seen, miss, seen_width, miss_sizes, floor,
-                   float(size_arr @ rho_g))
+                   float(size_arr @ rho_g), shared, float(miss_sizes.sum()))
+
+
+def _log_q_scalar(lam: float, lam_bar: float, gap: float, m: float) -> float:
+    """`_log_q` for one float each: the solver's inner loop, without array overhead."""
+    if m == 0:
+        return 0.0
+    if gap <= 0:
+        return -math.inf
+    if lam_bar <= _SERIES_RATIO * lam:
+        return float(_log_q(np.asarray(lam), np.asarray(lam_bar), np.asarray(gap),
+                            np.asarray(m)))
+    return (math.lgamma(gap + m) - math.lgamma(gap)) - (math.lgamma(lam + m) - math.lgamma(lam))
 
 
 def _q_at(lam: float, w: float, m: float) -> float:
     """q_M at lam_bar = lam / w, with the limit 0 for w <= 1 (lam_bar >= lam)."""
     if w <= 1:
         return 0.0
-    gap = lam * ((w - 1) / w)
-    return math.exp(float(_log_q(np.asarray(lam), np.asarray(lam / w), np.asarray(gap),
-                                 np.asarray(m))))
+    return math.exp(_log_q_scalar(lam, lam / w, lam * ((w - 1) / w), m))
+
+
+def _unobserved_width(g: _Groups, q: float) -> float:
+    """sum_g sizes_g (1 - o_g) rho_unobs_g at q_M = q."""
+    if g.shared_rho is None:
+        return float(g.miss_sizes @ _d3(g.rho, q))
+    rho = g.shared_rho
+    d3 = 1.0 if rho >= 1 else rho * q / (rho * q + (1 - rho))
+    return g.miss_total * d3
+
+
+def _collapsed(g: _Groups, w: float) -> bool:
+    """At the degenerate fixed point: the width and its floor are (within the gap) <= 1."""
+    return g.floor <= 1 + DEGENERATE_GAP and w <= 1 + DEGENERATE_GAP
 
 
 def _dials(g: _Groups, lam: float, w: float, q: float, iterations: int,
@@ -369,7 +396,7 @@ def _dials(g: _Groups, lam: float, w: float, q: float, iterations: int,
     unobs = _d3(g.rho, q)
     post = g.seen + g.miss * unobs
     post.setflags(write=False)
-    unobs_out: float | FloatArray = float(unobs[0]) if np.all(g.rho == g.rho[0]) else unobs
+    unobs_out: float | FloatArray = unobs if g.shared_rho is None else float(unobs[0])
     if isinstance(unobs_out, np.ndarray):
         unobs_out.setflags(write=False)
     return Dials(w, lam / w if w > 0 else math.inf, q, unobs_out, post, iterations, degenerate)
@@ -418,6 +445,15 @@ def solve_dials(sizes: npt.ArrayLike, log_miss: npt.ArrayLike, rho: npt.ArrayLik
     :math:`q_M \to 0` — is reported with ``degenerate=True`` once the width is within
     :data:`DEGENERATE_GAP` of 1; :math:`\Gamma(0)` is never evaluated. With ``M == 0`` the
     dials are the prior.
+
+    When the floor is 1 (one uniquely observed type and nothing else), the slope of the map
+    at :math:`\bar w = 1` is :math:`C = \lambda\Gamma(M)/(\lambda)_M \sum_g
+    \mathrm{sizes}_g (1 - o_g) \rho_g / (1 - \rho_g)`: :math:`C < 1` lets the width
+    collapse (``degenerate=True``), :math:`C > 1` keeps it away from 1, and at :math:`C = 1`
+    (e.g. K = 3, :math:`\lambda = 1`, M = 2, :math:`\rho = 1/2`) the iterates approach 1
+    like 1/k and :class:`DialsNotConverged` is raised. Near such points convergence is slow
+    (hundreds of iterations); the exact sums of :mod:`golsc_rules.inductive.exact` are cheap
+    there, since it happens in small languages.
     """
     g = _groups(sizes, log_miss, rho)
     lam_f, m_f = float(lam), float(M)
@@ -430,11 +466,13 @@ def solve_dials(sizes: npt.ArrayLike, log_miss: npt.ArrayLike, rho: npt.ArrayLik
     if m_f == 0:
         return _dials(g, lam_f, g.w0, 1.0, 0, False)
     w = w_prev = g.w0
+    if _collapsed(g, w):
+        return _dials(g, lam_f, g.floor, 0.0, 0, True)
     for it in range(1, max_iter + 1):
-        if g.floor <= 1 + DEGENERATE_GAP and w <= 1 + DEGENERATE_GAP:
-            return _dials(g, lam_f, g.floor, 0.0, it - 1, True)
         q = _q_at(lam_f, w, m_f)
-        w_new = g.seen_width + float(g.miss_sizes @ _d3(g.rho, q))
+        w_new = g.seen_width + _unobserved_width(g, q)
+        if _collapsed(g, w_new):
+            return _dials(g, lam_f, g.floor, 0.0, it, True)
         if abs(w_new - w) <= tol * w_new:
             return _dials(g, lam_f, w, q, it, False)
         w_prev, w = w, w_new

@@ -67,21 +67,7 @@ def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diag
         return None, [error("E131", "a scene must be an object with an \"entities\" object and "
                             "a \"facts\" list", src.span(0, 1),
                             '{"entities": {"v1": "vehicle"}, "facts": ["Stopped(v1)"]}')]
-    diags: list[Diagnostic] = []
-    entities: dict[str, str] = {}
-    for name, sort in data["entities"].items():
-        span = _locate(src, f'"{name}"')
-        if not isinstance(name, str) or not _ENTITY.match(name):
-            diags.append(error("E132", f"bad entity name {name!r}", span,
-                               "entity names are lower-case identifiers like v1 or p1"))
-        elif not isinstance(sort, str) or sort not in vocab.sorts:
-            import difflib
-            near = difflib.get_close_matches(str(sort), list(vocab.sorts), n=1)
-            diags.append(error("E133", f"unknown sort {sort!r} for entity {name!r}", span,
-                               f"did you mean {near[0]!r}?" if near else
-                               f"the sorts are: {', '.join(vocab.sorts)}"))
-        else:
-            entities[name] = sort
+    entities, diags = check_entities(src, vocab, data["entities"])
     facts = list(sort_facts(vocab, entities))
     reported: list[GroundLiteral] = []
     pos = 0
@@ -104,6 +90,28 @@ def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diag
     return Scene(tuple(entities.items()), unique, src.path), []
 
 
+def check_entities(src: Source, vocab: Vocabulary, raw: dict, after: int = 0
+                   ) -> tuple[dict[str, str], list[Diagnostic]]:
+    """The well-named entities of known sorts (name -> sort); E132/E133 for the others, located
+    at the first occurrence of the name after offset `after` (a scene's or a round's)."""
+    diags: list[Diagnostic] = []
+    entities: dict[str, str] = {}
+    for name, sort in raw.items():
+        span = _locate(src, f'"{name}"', after)
+        if not isinstance(name, str) or not _ENTITY.match(name):
+            diags.append(error("E132", f"bad entity name {name!r}", span,
+                               "entity names are lower-case identifiers like v1 or p1"))
+        elif not isinstance(sort, str) or sort not in vocab.sorts:
+            import difflib
+            near = difflib.get_close_matches(str(sort), list(vocab.sorts), n=1)
+            diags.append(error("E133", f"unknown sort {sort!r} for entity {name!r}", span,
+                               f"did you mean {near[0]!r}?" if near else
+                               f"the sorts are: {', '.join(vocab.sorts)}"))
+        else:
+            entities[name] = sort
+    return entities, diags
+
+
 def _parse_fact(src: Source, span: Span, item: str, vocab: Vocabulary
                 ) -> tuple[tuple[GroundLiteral, ...], list[Diagnostic]]:
     try:
@@ -115,13 +123,14 @@ def _parse_fact(src: Source, span: Span, item: str, vocab: Vocabulary
     return from_fol(lits, vocab)
 
 
-def validate_facts(vocab: Vocabulary, entities: dict[str, str], facts: list[GroundLiteral]
-                   ) -> list[Diagnostic]:
-    """Every fact observable, over declared entities of fitting sorts, and consistent."""
+def validate_facts(vocab: Vocabulary, entities: dict[str, str], facts: list[GroundLiteral],
+                   where: str = "the scene") -> list[Diagnostic]:
+    """Every fact observable, over declared entities of fitting sorts, and consistent. `where`
+    names the facts in the E137 message (a round says "the view of v1")."""
     out: list[Diagnostic] = []
     for lit in facts:
         out.extend(_check_fact(vocab, entities, lit))
-    out.extend(_check_consistency(vocab, facts))
+    out.extend(_check_consistency(vocab, facts, where))
     return out
 
 
@@ -156,12 +165,13 @@ def _a(vocab: Vocabulary, sort: str) -> str:
     return ("an " if noun[:1] in "aeiou" else "a ") + noun
 
 
-def _check_consistency(vocab: Vocabulary, facts: list[GroundLiteral]) -> list[Diagnostic]:
+def _check_consistency(vocab: Vocabulary, facts: list[GroundLiteral], where: str = "the scene"
+                       ) -> list[Diagnostic]:
     pos = {f.atom for f in facts if not f.negated}
     out = []
     for f in facts:
         if f.negated and f.atom in pos:
-            out.append(error("E137", f"the scene states both {f.atom.pred}"
+            out.append(error("E137", f"{where} states both {f.atom.pred}"
                              f"({', '.join(f.atom.args)}) and its negation", f.span,
                              "remove one of them"))
     spans = {f.atom: f.span for f in facts if not f.negated}

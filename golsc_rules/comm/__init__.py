@@ -1,0 +1,1 @@
+"""Goal-oriented communication: rounds of uplink, fusion, closure and downlink."""

@@ -1,0 +1,376 @@
+"""Rounds: one scene seen by several vehicles (and the roadside unit), read from JSON and checked.
+
+    {"entities": {"v1": "vehicle", "v2": "vehicle", "p1": "pedestrian"},
+     "views": {"v1": ["~CanSee(v1, p1)"], "v2": ["InPathOf(p1, v1)"]},
+     "rsu": ["Stopped(v2)"]}
+
+Each view is validated like a scene's facts (docs/rounds.md). Two sources that disagree (one
+reports P(a), another ~P(a); or their facts break an `exclusive` constraint only together) are
+sensor disagreement: recorded in the Round, resolved by `comm.fusion`, never an error.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from golsc_rules.errors import Diagnostic, GolscError, Span, error
+from golsc_rules.ir.facts import GroundLiteral
+from golsc_rules.ir.formula import Atom
+from golsc_rules.ir.scene import _locate, _parse_fact, check_entities, sort_facts, validate_facts
+from golsc_rules.ir.vocabulary import Exclusion, Pattern, Vocabulary
+from golsc_rules.syntax.source import Source, decode_source
+
+RSU = "rsu"  # the roadside unit's name among the sources
+VEHICLE = "vehicle"  # the sort whose members (and subsorts') have views
+KEYS = ("name", "description", "entities", "views", "rsu")
+SHAPE = '{"entities": {"v1": "vehicle"}, "views": {"v1": ["Stopped(v1)"]}}'
+
+Sources = Sequence[tuple[str, Sequence[GroundLiteral]]]
+
+
+@dataclass(frozen=True)
+class Disagreement:
+    """Literals that cannot all hold, each reported by some of the sources."""
+
+    atoms: tuple[GroundLiteral, ...]  # P(a), ~P(a) (negation) or two exclusive atoms
+    sources: tuple[tuple[str, ...], ...]  # for each literal, who reported it
+    kind: str  # "negation" or "exclusive"
+
+    def __str__(self) -> str:
+        return " vs ".join(f"{a} ({', '.join(s)})" for a, s in zip(self.atoms, self.sources))
+
+
+@dataclass(frozen=True)
+class Round:
+    """The entities and what each vehicle (and the roadside unit) reports about them."""
+
+    entities: tuple[tuple[str, str], ...]
+    views: tuple[tuple[str, tuple[GroundLiteral, ...]], ...]  # reported literals, file order
+    rsu: tuple[GroundLiteral, ...]
+    disagreements: tuple[Disagreement, ...]
+    path: str = "<round>"
+    name: str = ""
+    description: str = ""
+    # entity -> its sort facts (scene.sort_facts), so that views need no vocabulary
+    sort_facts: tuple[tuple[str, tuple[GroundLiteral, ...]], ...] = ()
+
+    @property
+    def vehicles(self) -> tuple[str, ...]:
+        """The view owners, in file order."""
+        return tuple(v for v, _ in self.views)
+
+    @property
+    def sorts(self) -> dict[str, str]:
+        return dict(self.entities)
+
+    def view(self, vehicle: str) -> tuple[GroundLiteral, ...]:
+        """What `vehicle` knows: the sort facts of itself and of every entity its view
+        mentions (in declaration order), then its reported literals."""
+        found = dict(self.views).get(vehicle)
+        if found is None:
+            raise KeyError(f"{vehicle!r} has no view in {self.path}")
+        return self._knowledge({vehicle}, found)
+
+    def rsu_view(self) -> tuple[GroundLiteral, ...]:
+        """The roadside unit's own facts, with the sort facts of the entities they mention."""
+        return self._knowledge(set(), self.rsu)
+
+    def sources(self) -> tuple[tuple[str, tuple[GroundLiteral, ...]], ...]:
+        """Every view (as `view` gives it), then ("rsu", `rsu_view()`) when it reports facts."""
+        out = [(v, self.view(v)) for v in self.vehicles]
+        if self.rsu:
+            out.append((RSU, self.rsu_view()))
+        return tuple(out)
+
+    def _knowledge(self, owners: set[str], lits: tuple[GroundLiteral, ...]
+                   ) -> tuple[GroundLiteral, ...]:
+        names = owners | {a for lit in lits for a in lit.atom.args}
+        known = [f for e, facts in self.sort_facts if e in names for f in facts]
+        return tuple(dict.fromkeys([*known, *lits]))
+
+
+# ---- disagreement ------------------------------------------------------------------------------
+def find_disagreements(vocab: Vocabulary | None, sources: Sources) -> tuple[Disagreement, ...]:
+    """Literal against its negation, and atoms that break an observable `exclusive` constraint
+    of `vocab` (none without one), across all the sources; sorted by their literals' text."""
+    pos: dict[Atom, list[str]] = {}
+    neg: dict[Atom, list[str]] = {}
+    first: dict[GroundLiteral, GroundLiteral] = {}
+    for name, lits in sources:
+        for lit in lits:
+            if lit.modality is not None:
+                continue
+            who = (neg if lit.negated else pos).setdefault(lit.atom, [])
+            if name not in who:
+                who.append(name)
+            first.setdefault(lit, lit)
+    out = [Disagreement((first[GroundLiteral(a)], first[GroundLiteral(a, True)]),
+                        (tuple(pos[a]), tuple(neg[a])), "negation") for a in pos if a in neg]
+    if vocab is not None:
+        for a, b, _ in exclusive_pairs(vocab, pos):
+            x, y = sorted((a, b), key=_text)
+            out.append(Disagreement((first[GroundLiteral(x)], first[GroundLiteral(y)]),
+                                    (tuple(pos[x]), tuple(pos[y])), "exclusive"))
+    return tuple(sorted(out, key=lambda d: (tuple(str(a) for a in d.atoms), d.kind)))
+
+
+def exclusive_pairs(vocab: Vocabulary, atoms: Iterable[Atom]) -> list[tuple[Atom, Atom, Exclusion]]:
+    """Each pair of the atoms that an observable `exclusive` constraint forbids, once, with the
+    constraint (matched from either side, so `Circulating(x), Oncoming(x, y)` is found too)."""
+    present = list(dict.fromkeys(atoms))
+    by_pred: dict[str, list[Atom]] = {}
+    for a in present:
+        by_pred.setdefault(a.pred, []).append(a)
+    seen: set[frozenset[Atom]] = set()
+    out = []
+    for ex in vocab.exclusions:
+        if ex.left.modality is not None or ex.right.modality is not None:
+            continue
+        for a in by_pred.get(ex.left.pred, ()):
+            binding = _match(ex.left, a, {})
+            if binding is None:
+                continue
+            for b in by_pred.get(ex.right.pred, ()):
+                pair = frozenset((a, b))
+                if a != b and pair not in seen and _match(ex.right, b, binding) is not None:
+                    seen.add(pair)
+                    out.append((a, b, ex))
+    return out
+
+
+def excludes_itself(vocab: Vocabulary, atom: Atom) -> bool:
+    """Whether an observable `exclusive` constraint forbids the atom on its own, like
+    `Following(v1, v1)` under `exclusive Following(x, y), Following(y, x)`."""
+    for ex in vocab.exclusions:
+        if ex.left.modality is None and ex.right.modality is None \
+                and ex.left.pred == ex.right.pred == atom.pred:
+            binding = _match(ex.left, atom, {})
+            if binding is not None and _match(ex.right, atom, binding) is not None:
+                return True
+    return False
+
+
+def _match(pattern: Pattern, atom: Atom, binding: dict[str, str]) -> dict[str, str] | None:
+    out = dict(binding)
+    for var, value in zip(pattern.args, atom.args):
+        if out.setdefault(var, value) != value:
+            return None
+    return out
+
+
+def _text(atom: Atom) -> str:
+    return f"{atom.pred}({', '.join(atom.args)})"
+
+
+# ---- parsing -----------------------------------------------------------------------------------
+Keys = dict[tuple[str, ...], list[tuple[str, int]]]
+
+
+def parse_round(src: Source, vocab: Vocabulary) -> tuple[Round | None, list[Diagnostic]]:
+    """Validate a round: JSON shape, entities, view owners, each view's facts (as a scene's),
+    the roadside unit's facts; record the disagreements between the sources."""
+    try:
+        data = json.loads(src.text)
+    except json.JSONDecodeError as exc:
+        return None, [error("E130", f"malformed JSON: {exc.msg}", src.span(exc.pos, exc.pos + 1),
+                            f"a round is {SHAPE}")]
+    keys = _object_keys(src.text)
+    diags, readable = _check_shape(src, keys, data)
+    if not readable or not isinstance(data, dict):
+        return None, diags
+    entities, d = check_entities(src, vocab, data["entities"], _key_at(keys, (), "entities"))
+    diags += d + _duplicates(src, keys, ("entities",), "entity")
+    all_sorts = sort_facts(vocab, entities)
+    views: list[tuple[str, tuple[GroundLiteral, ...]]] = []
+    diags += _duplicates(src, keys, ("views",), "view")
+    for owner, items in data["views"].items():
+        at = _key_at(keys, ("views",), owner, -1)  # JSON keeps the last of a duplicate
+        span = src.span(at, at + len(owner) + 2)
+        diags += _check_owner(vocab, owner, data["entities"], entities, span)
+        where = f"the view of {owner}"
+        lits, d = _facts(src, vocab, items, span, where)
+        diags += d + _validate(vocab, entities, all_sorts, lits, where)
+        views.append((owner, lits))
+    rsu: tuple[GroundLiteral, ...] = ()
+    if isinstance(data.get("rsu"), list):
+        where = "the roadside unit's facts"
+        rsu, d = _facts(src, vocab, data["rsu"], _key_span(src, keys, (), "rsu"), where)
+        diags += d + _validate(vocab, entities, all_sorts, rsu, where)
+    if diags:
+        return None, diags
+    by_entity: dict[str, list[GroundLiteral]] = {}
+    for lit in all_sorts:
+        by_entity.setdefault(lit.atom.args[0], []).append(lit)
+    rnd = Round(tuple(entities.items()), tuple(views), rsu, (), src.path,
+                _text_field(data, "name"), _text_field(data, "description"),
+                tuple((e, tuple(by_entity.get(e, ()))) for e in entities))
+    return _with_disagreements(rnd, vocab), []
+
+
+def _with_disagreements(rnd: Round, vocab: Vocabulary) -> Round:
+    return Round(rnd.entities, rnd.views, rnd.rsu, find_disagreements(vocab, rnd.sources()),
+                 rnd.path, rnd.name, rnd.description, rnd.sort_facts)
+
+
+def _check_shape(src: Source, keys: Keys, data: object) -> tuple[list[Diagnostic], bool]:
+    """E150 for what is not a round's shape, E153 for a round without views; and whether the
+    round can be read on (an object with an "entities" object and a non-empty "views" one)."""
+    if not isinstance(data, dict):
+        return [error("E150", "a round must be a JSON object", _first(src), f"write {SHAPE}")], \
+            False
+    out = []
+    for key in data:
+        if key not in KEYS:
+            hint = ('a round has no "facts": put each fact in the view of a vehicle that '
+                    'perceives it, or in "rsu"') if key == "facts" else \
+                f"the keys of a round are {', '.join(KEYS)}"
+            out.append(error("E150", f"unknown key {key!r} in a round",
+                             _key_span(src, keys, (), key), hint))
+    readable = True
+    for key, kind, noun in (("entities", dict, "an object"), ("views", dict, "an object"),
+                            ("rsu", list, "a list"), ("name", str, "a string"),
+                            ("description", str, "a string")):
+        required = key in ("entities", "views")
+        if (required and key not in data) or (key in data and not isinstance(data[key], kind)):
+            where = _key_span(src, keys, (), key) if key in data else _first(src)
+            out.append(error("E150", f'"{key}" must be {noun}' + (" and is missing" if
+                             key not in data else ""), where, f"write {SHAPE}"))
+            readable = readable and not required
+    out += _duplicates(src, keys, (), "key")
+    if readable and not data["views"]:
+        out.append(error("E153", "the round has no views", _key_span(src, keys, (), "views"),
+                         'give at least one vehicle\'s view: "views": {"v1": ["Stopped(v1)"]}'))
+        readable = False
+    return out, readable
+
+
+def _text_field(data: dict, key: str) -> str:
+    value = data.get(key, "")
+    return value if isinstance(value, str) else ""
+
+
+def _check_owner(vocab: Vocabulary, owner: str, declared: dict, entities: dict[str, str],
+                 span: Span) -> list[Diagnostic]:
+    if owner not in declared:
+        return [error("E151", f"a view for {owner!r}, which is not a declared entity", span,
+                      f'declare it in "entities", e.g. "{owner}": "{VEHICLE}"')]
+    if owner == RSU:
+        return [error("E155", f"{owner!r} names the roadside unit: a vehicle cannot have it",
+                      span, 'rename the vehicle; the roadside unit\'s facts go in "rsu"')]
+    sort = entities.get(owner)
+    if sort is not None and not vocab.is_subsort(sort, VEHICLE):
+        noun = vocab.sorts[sort].noun
+        return [error("E152", f"{owner!r} is {'an' if noun[:1] in 'aeiou' else 'a'} {noun}: "
+                      "only vehicles have views", span,
+                      'put what is known about it in the view of a vehicle that perceives it, '
+                      'or in "rsu"')]
+    return []
+
+
+def _facts(src: Source, vocab: Vocabulary, items: object, key: Span, where: str
+           ) -> tuple[tuple[GroundLiteral, ...], list[Diagnostic]]:
+    """Parse one source's list of fact strings, located after its key."""
+    if not isinstance(items, list):
+        return (), [error("E150", f"{where} must be a list of facts", key,
+                          'write a list of strings: ["Stopped(v1)", "~CanSee(v1, p1)"]')]
+    lits: list[GroundLiteral] = []
+    diags: list[Diagnostic] = []
+    cursor = key.end
+    for item in items:
+        span = _locate(src, f'"{item}"' if isinstance(item, str) else json.dumps(item), cursor)
+        cursor = max(cursor, span.end)
+        if not isinstance(item, str):
+            diags.append(error("E150", f"a fact must be a string, not {item!r}", span,
+                               'write facts as "Pred(a, b)" or "~Pred(a, b)"'))
+            continue
+        found, d = _parse_fact(src, span, item, vocab)
+        diags += d
+        lits += found
+    return tuple(dict.fromkeys(lits)), diags
+
+
+def _validate(vocab: Vocabulary, entities: dict[str, str], all_sorts: list[GroundLiteral],
+              lits: tuple[GroundLiteral, ...], where: str) -> list[Diagnostic]:
+    """As a scene's facts (E135, E136, V203, E137, E138), plus the exclusive constraints that
+    scene.py does not check: those whose right side has a variable its left side lacks."""
+    out = validate_facts(vocab, entities, [*all_sorts, *lits], where)
+    spans = {lit.atom: lit.span for lit in lits if not lit.negated}
+    for a, b, ex in exclusive_pairs(vocab, spans):
+        if set(ex.right.args) <= set(ex.left.args):
+            continue  # scene.py reports these
+        declared = f" (declared at {ex.span})" if ex.span else ""
+        out.append(error("E138", f"{_text(a)} and {_text(b)} exclude each other{declared}",
+                         spans[b] or spans[a], "the vocabulary declares them exclusive; "
+                         "remove one"))
+    return out
+
+
+def _duplicates(src: Source, keys: Keys, path: tuple[str, ...], noun: str) -> list[Diagnostic]:
+    out, seen = [], set()
+    for key, at in keys.get(path, ()):
+        if key in seen:
+            out.append(error("E154", f"{noun} {key!r} is given twice (JSON keeps only the last)",
+                             src.span(at, at + len(key) + 2), "merge the two into one"))
+        seen.add(key)
+    return out
+
+
+def _key_span(src: Source, keys: Keys, path: tuple[str, ...], key: str) -> Span:
+    at = _key_at(keys, path, key)
+    return src.span(at, at + len(key) + 2)
+
+
+def _object_keys(text: str) -> dict[tuple[str, ...], list[tuple[str, int]]]:
+    """The keys of every JSON object in valid JSON text, by the path of keys leading to the
+    object (() for the top level, ("views",) for the views), with their offsets, in file order."""
+    out: dict[tuple[str, ...], list[tuple[str, int]]] = {}
+    stack: list[tuple[tuple[str, ...], bool]] = []  # (path, is an object) of open containers
+    last: str | None = None  # the key whose value comes next
+    i = 0
+    while i < len(text):
+        ch = text[i]
+        if ch == '"':
+            j = i + 1
+            while text[j] != '"':
+                j += 2 if text[j] == "\\" else 1
+            rest = text[j + 1:].lstrip()
+            if stack and stack[-1][1] and rest.startswith(":"):
+                last = json.loads(text[i:j + 1])
+                out.setdefault(stack[-1][0], []).append((last, i))
+            i = j
+        elif ch in "{[":
+            path = stack[-1][0] + ((last,) if last is not None and stack[-1][1] else ()) \
+                if stack else ()
+            stack.append((path, ch == "{"))
+            last = None
+        elif ch in "}]":
+            stack.pop()
+        i += 1
+    return out
+
+
+def _key_at(keys: dict[tuple[str, ...], list[tuple[str, int]]], path: tuple[str, ...], key: str,
+            nth: int = 0) -> int:
+    """The offset of the `nth` occurrence of `key` in the objects at `path` (0 when absent)."""
+    found = [at for k, at in keys.get(path, ()) if k == key]
+    return found[min(nth, len(found) - 1)] if found else 0
+
+
+def _first(src: Source) -> Span:
+    at = len(src.text) - len(src.text.lstrip())
+    return src.span(at, at + 1)
+
+
+def load_round(path: Path, vocab: Vocabulary, display: str | None = None
+               ) -> tuple[Round | None, list[Diagnostic]]:
+    """Read and validate a round file."""
+    try:
+        src = decode_source(path.read_bytes(), display or str(path))
+    except GolscError as exc:
+        return None, exc.diagnostics
+    except OSError as exc:
+        return None, [error("E110", f"cannot read {path}: {exc.strerror}", None, "check the path")]
+    return parse_round(src, vocab)
