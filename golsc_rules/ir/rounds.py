@@ -117,7 +117,8 @@ def find_disagreements(vocab: Vocabulary | None, sources: Sources) -> tuple[Disa
     return tuple(sorted(out, key=lambda d: (tuple(str(a) for a in d.atoms), d.kind)))
 
 
-def exclusive_pairs(vocab: Vocabulary, atoms: Iterable[Atom]) -> list[tuple[Atom, Atom, Exclusion]]:
+def exclusive_pairs(vocab: Vocabulary, atoms: Iterable[Atom]
+                    ) -> list[tuple[Atom, Atom, Exclusion]]:
     """Each pair of the atoms that an observable `exclusive` constraint forbids, once, with the
     constraint (matched from either side, so `Circulating(x), Oncoming(x, y)` is found too)."""
     present = list(dict.fromkeys(atoms))
@@ -129,11 +130,16 @@ def exclusive_pairs(vocab: Vocabulary, atoms: Iterable[Atom]) -> list[tuple[Atom
     for ex in vocab.exclusions:
         if ex.left.modality is not None or ex.right.modality is not None:
             continue
-        for a in by_pred.get(ex.left.pred, ()):
+        # the right side's atoms by the values of the places the left side binds
+        bound = [i for i, var in enumerate(ex.right.args) if var in ex.left.args]
+        index: dict[tuple[str, ...], list[Atom]] = {}
+        for b in by_pred.get(ex.right.pred, ()):
+            index.setdefault(tuple(b.args[i] for i in bound), []).append(b)
+        for a in by_pred.get(ex.left.pred, ()) if index else ():
             binding = _match(ex.left, a, {})
             if binding is None:
                 continue
-            for b in by_pred.get(ex.right.pred, ()):
+            for b in index.get(tuple(binding[ex.right.args[i]] for i in bound), ()):
                 pair = frozenset((a, b))
                 if a != b and pair not in seen and _match(ex.right, b, binding) is not None:
                     seen.add(pair)

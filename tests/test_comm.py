@@ -1,0 +1,227 @@
+"""The grouped rule model, the encoder and the round, on the real corpus and engine."""
+
+from __future__ import annotations
+
+import itertools
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from golsc_rules import inductive
+from golsc_rules.comm import encoder as enc
+from golsc_rules.comm.message import as_lit, code_for
+from golsc_rules.comm.round import make_context, run_round
+from golsc_rules.inductive.hypotheses import rule_models
+from golsc_rules.inductive.language import distinct, observation_cubes, partition
+from golsc_rules.inductive.model import Evidence, Prior, score_rule
+from golsc_rules.inductive.support import solve_dials
+from golsc_rules.ir.corpus import load_corpus
+from golsc_rules.ir.program import Kind, Lit
+from golsc_rules.ir.rounds import load_round, parse_round
+from golsc_rules.syntax.source import decode_source
+
+ROOT = Path(__file__).resolve().parent.parent
+ROUNDS = sorted((ROOT / "corpus" / "rounds").glob("*.json"))
+
+SMALL = {"entities": {"v1": "vehicle", "v2": "vehicle", "p1": "pedestrian", "w1": "crosswalk"},
+         "views": {"v1": ["Approaching(v1, w1)", "CrosswalkAhead(v1)", "~Stopped(v1)",
+                          "~Hydroplaning(v1)", "GoingStraight(v1)"],
+                   "v2": ["InCrosswalk(p1)", "InPathOf(p1, v1)", "CanSee(v2, p1)",
+                          "~Stopped(v2)", "~Hydroplaning(v2)", "GoingStraight(v2)"]}}
+
+
+@pytest.fixture(scope="module")
+def ctx():  # type: ignore[no-untyped-def]
+    corpus, _ = load_corpus()
+    return make_context(corpus)
+
+
+def _small(ctx):  # type: ignore[no-untyped-def]
+    rnd, diags = parse_round(decode_source(json.dumps(SMALL).encode(), "small.json"),
+                             ctx.corpus.vocabulary)
+    assert rnd is not None, diags
+    return rnd
+
+
+def test_reference_functions_are_importable() -> None:
+    assert inductive.q_M(1.0, 0.25, 3) == pytest.approx(0.6015625)
+    assert inductive.posterior_dial_unobserved(0.5, 1.0) == pytest.approx(0.5)
+    assert inductive.generalization_prior_fixed(2, 0.5) == pytest.approx(0.25)
+    assert inductive.generalization_prior_beta(1, 1.0, 1.0) == pytest.approx(0.5)
+    assert np.isfinite(inductive.log_state_description([1, 0], 2.0))
+
+
+def _model(ctx, rule_id):  # type: ignore[no-untyped-def]
+    return next(m for m in ctx.models if m.rule_id == rule_id)
+
+
+def _values(lits: list[Lit], ctx) -> dict:  # type: ignore[no-untyped-def]
+    return enc.evidence_values(lits, ctx.corpus.vocabulary)
+
+
+def test_complete_grounding_makes_activation_certain(ctx) -> None:  # type: ignore[no-untyped-def]
+    m = _model(ctx, "RW-005")  # Vehicle(x) & Intersection(i) & Approaching(x, i) -> must Scan(x)
+    lits = [Lit("Vehicle", ("v1",)), Lit("RoadUser", ("v1",)), Lit("Intersection", ("i1",)),
+            Lit("Place", ("i1",)), Lit("Approaching", ("v1", "i1"))]
+    ev = Evidence(("v1", "v2", "i1"), _values(lits, ctx))
+    s = score_rule(m, ev, Prior(), ("v1", "v2"))
+    assert s.activation[0] == pytest.approx(1.0)
+    assert 0.0 < s.activation[1] < 1.0
+    assert np.all((s.activation >= 0) & (s.activation <= 1))
+
+
+def test_exception_lowers_activation_to_zero(ctx) -> None:  # type: ignore[no-untyped-def]
+    m = _model(ctx, "RW-008")  # ... unless InsideIntersection(x) | RailVehicle(x) | ...
+    base = [Lit("Vehicle", ("v1",)), Lit("Vehicle", ("v2",)),
+            Lit("AtUncontrolledIntersection", ("v1",)), Lit("InsideIntersection", ("v2",)),
+            Lit("CrossTraffic", ("v2", "v1")), Lit("PathsCross", ("v1", "v2"))]
+    ents = ("v1", "v2")
+    before = score_rule(m, Evidence(ents, _values(base, ctx)), Prior(), ("v1",))
+    after = score_rule(m, Evidence(ents, _values(base + [Lit("InsideIntersection", ("v1",))],
+                                                 ctx)), Prior(), ("v1",))
+    assert before.activation[0] > 0.0
+    assert after.activation[0] == 0.0
+
+
+def test_soft_counts_sum_to_M(ctx) -> None:  # type: ignore[no-untyped-def]
+    m = _model(ctx, "RW-008")
+    lits = [Lit("Vehicle", ("v1",)), Lit("InsideIntersection", ("v2",)),
+            Lit("CrossTraffic", ("v2", "v1")), Lit("CanSee", ("v1", "v2"), Kind.REPORTED_FALSE)]
+    keys, cubes = observation_cubes(m.language, ("v1", "v2", "v3"), _values(lits, ctx))
+    uniq, mult, _ = distinct(cubes)
+    part = partition(m.language.T, uniq, mult)
+    fixed = np.array([len(c) for c in uniq], dtype=float)
+    leaf_fixed = m.language.T - part.log2_sizes
+    soft = (part.member * np.exp2(fixed[None, :] - leaf_fixed[:, None])) @ mult
+    assert soft.sum() == pytest.approx(len(keys)) and len(keys) == 6
+    # every type lies in exactly one leaf: the leaves' sizes add up to K = 2^T
+    assert np.exp2(part.log2_sizes - m.language.T).sum() == pytest.approx(1.0)
+
+
+def _enumerated_activation(m, ev, prior, subject):  # type: ignore[no-untyped-def]
+    """The full-enumeration oracle: every one of the 2^T types, one by one."""
+    T = m.language.T
+    keys, cubes = observation_cubes(m.language, ev.entities, ev.values)
+    types = np.array(list(itertools.product([False, True], repeat=T)))
+    inside = np.array([[all(t[s] == v for s, v in c) for c in cubes] for t in types])
+    sizes = np.array([2.0 ** (T - len(c)) for c in cubes])
+    with np.errstate(divide="ignore"):
+        log_miss = inside.astype(float) @ np.log1p(-1.0 / sizes)
+    dials = solve_dials(np.ones(len(types)), log_miss, prior.rho0, prior.lam, len(keys))
+    soft = inside.astype(float) @ (1.0 / sizes)
+    theta = dials.rho_post * (soft + dials.lam_bar)
+    sat = np.array([any(all(t[s] == v for s, v in term.body)
+                        and not any(all(t[s] == v for s, v in e) for e in term.exceptions)
+                        for term in m.terms) for t in types])
+    log_none = 0.0
+    for t, key in enumerate(keys):
+        if key[0] == subject:
+            p = theta[inside[:, t] & sat].sum() / theta[inside[:, t]].sum()
+            log_none += np.log1p(-p) if p < 1 else -np.inf
+    return -np.expm1(log_none)
+
+
+@pytest.mark.parametrize("rule_id", ["RW-005", "RW-007", "RW-003"])
+def test_grouped_model_equals_enumeration(ctx, rule_id) -> None:  # type: ignore[no-untyped-def]
+    m = _model(ctx, rule_id)
+    assert m.language.T <= 10
+    lits = [Lit("Vehicle", ("v1",)), Lit("Intersection", ("i1",)),
+            Lit("CrossTraffic", ("v2", "v1")), Lit("FacesRed", ("v2",)),
+            Lit("Approaching", ("v2", "i1"), Kind.REPORTED_FALSE), Lit("Hazard", ("v2", "v1"))]
+    ev = Evidence(("v1", "v2", "i1"), _values(lits, ctx))
+    grouped = score_rule(m, ev, Prior(), ("v1", "v2"))
+    for i, subject in enumerate(("v1", "v2")):
+        assert grouped.activation[i] == pytest.approx(
+            _enumerated_activation(m, ev, Prior(), subject), rel=1e-9, abs=1e-12)
+
+
+def test_atom_in_no_rule_has_zero_gain(ctx) -> None:  # type: ignore[no-untyped-def]
+    rnd = _small(ctx)
+    know = [as_lit(f) for f in rnd.view("v2")]
+    scorer = enc.Scorer(ctx.models, ctx.corpus.vocabulary, know, {}, enc.Options())
+    unused = {p for p in ctx.corpus.vocabulary.predicates} - {
+        p for m in ctx.models for p in m.predicates}
+    atom = next(Lit(p, ("v2",)) for p in sorted(unused)
+                if ctx.corpus.vocabulary.predicates[p].observable and p not in ctx.sort_preds
+                and ctx.corpus.vocabulary.predicates[p].arity == 1)
+    loss = {r: scorer.rule_loss(r, c) for r, c in scorer.beliefs([]).items()}
+    code = code_for(ctx.corpus.vocabulary, 4)
+    assert enc._gain(scorer, enc.Unit((atom,)), [], set(), loss, code) == 0.0
+
+
+@pytest.mark.parametrize("path", ROUNDS, ids=[p.stem for p in ROUNDS])
+def test_full_never_misses_and_none_misses_cross_view_duties(ctx, path) -> None:  # type: ignore[no-untyped-def]
+    rnd, diags = load_round(path, ctx.corpus.vocabulary)
+    assert rnd is not None, diags
+    full = run_round(ctx, rnd, "full", 25)
+    assert all(not v.missing for v in full.vehicles)
+    assert all(v.ul_sr in (None, 1.0) and v.dl_sr in (None, 1.0) for v in full.vehicles)
+    none = run_round(ctx, rnd, "none", 25)
+    missed = [m for v in none.vehicles for m in v.missing]
+    assert missed, "every bundled round has a duty that needs another vehicle's view"
+    assert all(not v.uplink and not v.downlink for v in none.vehicles)
+
+
+def test_semantic_round_is_deterministic_and_sends_the_hidden_premise(ctx) -> None:  # type: ignore[no-untyped-def]
+    rnd = _small(ctx)
+    a = run_round(ctx, rnd, "semantic", 4)
+    b = run_round(ctx, rnd, "semantic", 4)
+    assert a == b
+    v2 = next(v for v in a.vehicles if v.name == "v2")
+    assert len(v2.uplink) <= 4
+    assert "InPathOf(p1, v1)" in v2.uplink
+    v1 = next(v for v in a.vehicles if v.name == "v1")
+    assert not [m for m in v1.missing if m.startswith("MustYield")]
+
+
+def test_uniform_is_seeded(ctx) -> None:  # type: ignore[no-untyped-def]
+    rnd, _ = load_round(ROUNDS[0], ctx.corpus.vocabulary)
+    one = run_round(ctx, rnd, "uniform", 10, seed=3)
+    assert one == run_round(ctx, rnd, "uniform", 10, seed=3)
+    assert one != run_round(ctx, rnd, "uniform", 10, seed=4)
+    assert all(len(v.uplink) == 10 for v in one.vehicles)
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-c", "from golsc_rules.cli.main import run; run()",
+                           *args],
+                          capture_output=True, text=True, cwd=ROOT)
+
+
+def test_round_command_json_fields_and_bytes(tmp_path: Path) -> None:
+    path = tmp_path / "small.json"
+    path.write_text(json.dumps(SMALL), encoding="utf-8")
+    first = _cli("round", str(path), "--strategy", "uniform", "--budget", "3", "--format", "json")
+    second = _cli("round", str(path), "--strategy", "uniform", "--budget", "3", "--format", "json")
+    assert first.returncode == 0, first.stderr
+    assert first.stdout == second.stdout
+    data = json.loads(first.stdout)
+    for v in data["vehicles"].values():
+        assert {"holds", "missing", "uplink", "downlink", "ul_sr", "dl_sr", "bits"} <= set(v)
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"entities": {"v1": "vehicle"}, "views": {"v1": ["Stoped(v1)"]}}')
+    out = _cli("round", str(bad))
+    assert out.returncode == 2 and "bad.json:1:" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_score_and_calibrate_commands(tmp_path: Path) -> None:
+    path = tmp_path / "small.json"
+    path.write_text(json.dumps(SMALL), encoding="utf-8")
+    out = _cli("score", str(path), "--for", "v2", "--budget", "3", "--format", "json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert len(data["message"]) == 3 and data["bits"] > 0
+    assert all(0.0 <= h["posterior"] <= 1.0 for h in data["hypotheses"])
+    priors = tmp_path / "priors.json"
+    out = _cli("calibrate", str(path), "-o", str(priors))
+    assert out.returncode == 0, out.stderr
+    stored = json.loads(priors.read_text())
+    assert stored["source"][0]["path"].endswith("small.json") and stored["rates"]
+    assert all(0 < r < 1 for r in stored["rates"].values())
+    out = _cli("score", str(path), "--prior", "calibrated", "--priors", str(priors),
+               "--budget", "2", "--format", "json")
+    assert out.returncode == 0, out.stderr
