@@ -143,11 +143,12 @@ def test_atom_in_no_rule_has_zero_gain(ctx) -> None:  # type: ignore[no-untyped-
     rnd = _small(ctx)
     know = [as_lit(f) for f in rnd.view("v2")]
     scorer = enc.Scorer(ctx.models, ctx.corpus.vocabulary, know, {}, enc.Options())
-    unused = {p for p in ctx.corpus.vocabulary.predicates} - {
-        p for m in ctx.models for p in m.predicates}
-    atom = next(Lit(p, ("v2",)) for p in sorted(unused)
+    # every observable occurs in some corpus rule: take one in none of the rules in play
+    unused = set(ctx.corpus.vocabulary.predicates) - set(scorer.by_pred)
+    atom = next(Lit(p, ("v2", "p1")[:ctx.corpus.vocabulary.predicates[p].arity])
+                for p in sorted(unused)
                 if ctx.corpus.vocabulary.predicates[p].observable and p not in ctx.sort_preds
-                and ctx.corpus.vocabulary.predicates[p].arity == 1)
+                and ctx.corpus.vocabulary.predicates[p].arity in (1, 2))
     loss = {r: scorer.rule_loss(r, c) for r, c in scorer.beliefs([]).items()}
     code = code_for(ctx.corpus.vocabulary, 4)
     assert enc._gain(scorer, enc.Unit((atom,)), [], set(), loss, code) == 0.0
