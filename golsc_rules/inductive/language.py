@@ -86,6 +86,7 @@ def observation_cubes(lang: Language, entities: Sequence[str],
                     mono.setdefault((p, args[0]), []).append((s, v))
         elif len(args) == 2:
             _dyadic(where, pred, args, v, mono, duo)
+    keys: tuple[tuple[str, ...], ...]
     if lang.pair:
         keys = tuple(itertools.permutations(entities, 2))
         cubes = tuple(tuple(sorted(mono.get((1, a), []) + mono.get((2, b), [])

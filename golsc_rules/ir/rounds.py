@@ -302,7 +302,9 @@ def _validate(vocab: Vocabulary, entities: dict[str, str], all_sorts: list[Groun
               lits: tuple[GroundLiteral, ...], where: str) -> list[Diagnostic]:
     """As a scene's facts (E135, E136, V203, E137, E138), plus the exclusive constraints that
     scene.py does not check: those whose right side has a variable its left side lacks."""
-    out = validate_facts(vocab, entities, [*all_sorts, *lits], where)
+    mentioned = {a for lit in lits for a in lit.atom.args}
+    known = [f for f in all_sorts if f.atom.args[0] in mentioned]
+    out = validate_facts(vocab, entities, [*known, *lits], where)
     spans = {lit.atom: lit.span for lit in lits if not lit.negated}
     for a, b, ex in exclusive_pairs(vocab, spans):
         if set(ex.right.args) <= set(ex.left.args):
