@@ -27,6 +27,11 @@ ROOT = Path(__file__).resolve().parent.parent
 def configs(calibrated: Prior) -> list[tuple[str, str, Options]]:
     return [("full", "full", Options()), ("none", "none", Options()),
             ("uniform", "uniform", Options()), ("premise", "premise", Options()),
+            ("semantic shortfall symmetric", "semantic", Options("shortfall")),
+            ("semantic shortfall calibrated", "semantic", Options("shortfall",
+                                                                  prior=calibrated)),
+            ("semantic shortfall symmetric, no bundles", "semantic",
+             Options("shortfall", bundles=False)),
             ("semantic distortion symmetric", "semantic", Options("distortion")),
             ("semantic distortion calibrated", "semantic", Options("distortion",
                                                                    prior=calibrated)),

@@ -14,6 +14,7 @@ from golsc_rules.errors import GolscError, Severity
 from golsc_rules.ir.cases import load_cases
 from golsc_rules.ir.corpus import Corpus, load_corpus
 from golsc_rules.ir.facts import from_english, from_fol
+from golsc_rules.ir.rounds import parse_round
 from golsc_rules.ir.scene import parse_scene
 from golsc_rules.ir.vocabulary import Vocabulary
 from golsc_rules.lint import rules as rules_pkg
@@ -169,12 +170,15 @@ def _codes_of(block: str, code: str, folder: Path, bundled: tuple[Corpus, set[st
               ) -> set[str] | None:
     """The codes a docstring snippet produces, or None for a snippet that is not a whole file:
     a rule file (lint, then its rules rendered in English), a vocabulary file (added to the
-    bundled one), a scene (JSON), a test file, or a facts file (for E120)."""
+    bundled one), a round or a scene (JSON), a test file, or a facts file (for E120)."""
     folder.mkdir(parents=True)
     corpus, rule_ids = bundled
     vocab = [corpus_dir() / "vocab"]
     if code == "E120":
         return _fact_codes(block, corpus)
+    if block.startswith("{") and '"views"' in block:
+        _, diags = parse_round(Source.of("round.json", block), corpus.vocabulary)
+        return {d.code for d in diags}
     if block.startswith("{"):
         _, diags = parse_scene(Source.of("scene.json", block), corpus.vocabulary)
         return {d.code for d in diags}

@@ -28,6 +28,7 @@ class Strategy(str, Enum):
 
 class Objective(str, Enum):
     distortion = "distortion"
+    shortfall = "shortfall"
     gamma_s = "gamma-s"
 
 

@@ -10,6 +10,11 @@ the duties of its closure that name the receiving vehicle. Strategies:
   paper's: minimise H_s(phi | e_hat), `eq:semantic-entropy-reduction`, unweighted, exactly as
   written) or ``distortion`` (minimise sum_h w_h |c(h | e_hat) - t_h|, t_h the sender's own
   verdict: 1 where its closure proves h, else its own c(h | e)).
+  ``shortfall`` [choice] is the one-sided distortion sum_h w_h max(0, t_h - c(h | e_hat)):
+  only a receiver believing less than the sender knows costs (deduction, not belief, decides
+  what the receiver does, so an inflated belief that deduction will not confirm costs nothing).
+  Deduction decides truth: a hypothesis that the closure of the message proves (a complete
+  grounding, no exception reported: `unless` is negation as failure) has c = 1.
 - ``uniform``: k atoms drawn uniformly (seeded); ``premise``: atoms whose predicate occurs in a
   rule's premises first, in a seeded random order, then the rest; ``full``: everything, no
   budget; ``none``: nothing.
@@ -32,7 +37,7 @@ from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary
 from golsc_rules.ir.vocabulary import Vocabulary
 
 STRATEGIES = ("semantic", "uniform", "premise", "full", "none")
-OBJECTIVES = ("distortion", "gamma-s")
+OBJECTIVES = ("distortion", "shortfall", "gamma-s")
 FAMILIES = ("activation", "generalization")
 PRIORS = ("symmetric", "calibrated")
 
@@ -127,7 +132,7 @@ class Scorer:
         self.subjects = {m.rule_id: subject_entities(m, sorts, vocab) for m in self.models}
         self.models = tuple(m for m in self.models if self.subjects[m.rule_id])
         self.weights = {m.rule_id: (np.full(len(self.subjects[m.rule_id]), m.weight)
-                                    if options.objective == "distortion"
+                                    if options.objective != "gamma-s"
                                     else np.ones(len(self.subjects[m.rule_id])))
                         for m in self.models}
         self.by_pred: dict[str, list[int]] = {}
@@ -139,6 +144,14 @@ class Scorer:
             [1.0 if s in proved.get(m.rule_id, set()) else b
              for s, b in zip(self.subjects[m.rule_id], own[m.rule_id])])
             for m in self.models}
+        if options.objective == "shortfall":  # only what the sender believes more than a prior
+            empty = self.beliefs([])
+            self.models = tuple(m for m in self.models
+                                if np.any(self.targets[m.rule_id] > empty[m.rule_id] + 1e-9))
+            self.by_pred = {}
+            for i, m in enumerate(self.models):
+                for p in m.predicates:
+                    self.by_pred.setdefault(p, []).append(i)
 
     def beliefs(self, atoms: Sequence[Lit], only: Sequence[int] | None = None
                 ) -> dict[str, np.ndarray]:
@@ -183,6 +196,8 @@ class Scorer:
         w = self.weights[rule_id]
         if self.options.objective == "gamma-s":
             return float(np.sum(w * c * (1.0 - c)))
+        if self.options.objective == "shortfall":
+            return float(np.sum(w * np.maximum(0.0, self.targets[rule_id] - c)))
         return float(np.sum(w * np.abs(c - self.targets[rule_id])))
 
     def affected(self, atoms: Sequence[Lit], before: Sequence[Lit] = ()) -> list[int]:

@@ -190,7 +190,7 @@ def _downlink_gains(ctx: Context, rsu: Closure, vehicle: str, uplink: Sequence[L
         else:
             b = float(score_rule(model, ev, options.prior, (d.args[0],), ctx.cache).activation[0])
         w = duty_weight(d.pred) * (1.0 if d.args[0] == vehicle else OTHER_WEIGHT)
-        gain = w * (1.0 - b) if options.objective == "distortion" else w * b * (1.0 - b)
+        gain = w * b * (1.0 - b) if options.objective == "gamma-s" else w * (1.0 - b)
         out.append(gain / code.bits(d))
     return out
 

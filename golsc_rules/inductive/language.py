@@ -150,47 +150,59 @@ def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray) -> Partition:
     """Split the types by membership in `cubes` (a decision tree on the slots they fix).
 
     A node is a partial assignment with the cubes it has not yet decided; a leaf decides
-    every cube. Branching takes the first unassigned slot of the first undecided cube, so the
-    leaves come out in one fixed order.
+    every cube. Branching takes the lowest unassigned slot of the first undecided cube, so the
+    leaves come out in one fixed order. Cubes and assignments are bit masks (fixed slots,
+    their values) for speed.
     """
+    masks = [_masks(c) for c in cubes]
     leaves: list[Cube] = []
-    inside: list[tuple[int, ...]] = []
-    lits = [dict(c) for c in cubes]
-    stack: list[tuple[dict[int, bool], tuple[int, ...], tuple[int, ...]]] = [
-        ({}, tuple(range(len(cubes))), ())]
+    inside: list[list[int]] = []
+    stack: list[tuple[int, int, tuple[int, ...], tuple[int, ...]]] = [
+        (0, 0, tuple(range(len(cubes))), ())]
     while stack:
-        assign, undecided, ins = stack.pop()
+        fixed, vals, undecided, ins = stack.pop()
         still = []
         ins_l = list(ins)
         for c in undecided:
-            verdict = _decide(lits[c], assign)
-            if verdict is None:
+            cf, cv = masks[c]
+            if (vals ^ cv) & cf & fixed:
+                continue  # contradicts the node: no type of it is in the cube
+            if cf & ~fixed:
                 still.append(c)
-            elif verdict:
+            else:
                 ins_l.append(c)
         if not still:
-            leaves.append(tuple(sorted(assign.items())))
-            inside.append(tuple(ins_l))
+            leaves.append(_cube_of(fixed, vals))
+            inside.append(ins_l)
             continue
-        slot = next(s for s in sorted(lits[still[0]]) if s not in assign)
-        for v in (False, True):  # popped True first
-            stack.append(({**assign, slot: v}, tuple(still), tuple(ins_l)))
+        open_ = masks[still[0]][0] & ~fixed
+        bit = open_ & -open_
+        rest = tuple(still)
+        stack.append((fixed | bit, vals, rest, tuple(ins_l)))  # popped second: value False
+        stack.append((fixed | bit, vals | bit, rest, tuple(ins_l)))
     member = np.zeros((len(leaves), len(cubes)), dtype=bool)
     for li, ins_c in enumerate(inside):
-        member[li, list(ins_c)] = True
+        member[li, ins_c] = True
     return Partition(T, tuple(leaves), member, tuple(cubes), np.asarray(mult, dtype=float))
 
 
-def _decide(cube: dict[int, bool], assign: dict[int, bool]) -> bool | None:
-    """True: every type of the node is in the cube; False: none is; None: not yet decided."""
-    open_ = False
-    for s, v in cube.items():
-        a = assign.get(s)
-        if a is None:
-            open_ = True
-        elif a != v:
-            return False
-    return None if open_ else True
+def _masks(cube: Cube) -> tuple[int, int]:
+    fixed = vals = 0
+    for s, v in cube:
+        fixed |= 1 << s
+        if v:
+            vals |= 1 << s
+    return fixed, vals
+
+
+def _cube_of(fixed: int, vals: int) -> Cube:
+    out = []
+    while fixed:
+        bit = fixed & -fixed
+        s = bit.bit_length() - 1
+        out.append((s, bool(vals & bit)))
+        fixed ^= bit
+    return tuple(out)
 
 
 # ---- weighted model counting ------------------------------------------------------------------

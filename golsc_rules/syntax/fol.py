@@ -197,13 +197,13 @@ def collect_comments(src: Source) -> list[ast.Comment]:
 
 def parse_rule_formula(src: Source, start: int = 0, end: int | None = None) -> ast.ARuleFormula:
     """Parse one rule formula, e.g. given on the command line."""
-    check_depth(src)
+    check_depth(src, start, end)
     text = src.text[start:end]
     return _run(src, text, "rule_formula", start, "formula")
 
 
 def parse_literals(src: Source, start: int = 0, end: int | None = None) -> tuple[ast.ALiteral, ...]:
     """Parse comma-separated ground literals: `Pedestrian(p1), ~CanSee(v1, p1)`."""
-    check_depth(src)
+    check_depth(src, start, end)  # only the part parsed: a scene's facts one by one
     text = src.text[start:end]
     return _run(src, text, "literal_list", start, "literal")
