@@ -18,7 +18,7 @@ from golsc_rules.comm.round import make_context, run_round
 from golsc_rules.inductive.hypotheses import rule_models
 from golsc_rules.inductive.language import distinct, observation_cubes, partition
 from golsc_rules.inductive.model import Evidence, Prior, score_rule
-from golsc_rules.inductive.support import solve_dials
+from golsc_rules.inductive.oracle import enumerated_activation
 from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.ir.program import Kind, Lit
 from golsc_rules.ir.rounds import load_round, parse_round
@@ -42,7 +42,7 @@ def ctx():  # type: ignore[no-untyped-def]
 
 def _small(ctx):  # type: ignore[no-untyped-def]
     rnd, diags = parse_round(decode_source(json.dumps(SMALL).encode(), "small.json"),
-                             ctx.corpus.vocabulary)
+                             ctx.vocab)
     assert rnd is not None, diags
     return rnd
 
@@ -60,7 +60,7 @@ def _model(ctx, rule_id):  # type: ignore[no-untyped-def]
 
 
 def _values(lits: list[Lit], ctx) -> dict:  # type: ignore[no-untyped-def]
-    return enc.evidence_values(lits, ctx.corpus.vocabulary)
+    return enc.evidence_values(lits, ctx.vocab)
 
 
 def test_complete_grounding_makes_activation_certain(ctx) -> None:  # type: ignore[no-untyped-def]
@@ -102,61 +102,47 @@ def test_soft_counts_sum_to_M(ctx) -> None:  # type: ignore[no-untyped-def]
     assert np.exp2(part.log2_sizes - m.language.T).sum() == pytest.approx(1.0)
 
 
-def _enumerated_activation(m, ev, prior, subject):  # type: ignore[no-untyped-def]
-    """The full-enumeration oracle: every one of the 2^T types, one by one."""
-    T = m.language.T
-    keys, cubes = observation_cubes(m.language, ev.entities, ev.values)
-    types = np.array(list(itertools.product([False, True], repeat=T)))
-    inside = np.array([[all(t[s] == v for s, v in c) for c in cubes] for t in types])
-    sizes = np.array([2.0 ** (T - len(c)) for c in cubes])
-    with np.errstate(divide="ignore"):
-        log_miss = inside.astype(float) @ np.log1p(-1.0 / sizes)
-    dials = solve_dials(np.ones(len(types)), log_miss, prior.rho0, prior.lam, len(keys))
-    soft = inside.astype(float) @ (1.0 / sizes)
-    theta = dials.rho_post * (soft + dials.lam_bar)
-    sat = np.array([any(all(t[s] == v for s, v in term.body)
-                        and not any(all(t[s] == v for s, v in e) for e in term.exceptions)
-                        for term in m.terms) for t in types])
-    log_none = 0.0
-    for t, key in enumerate(keys):
-        if key[0] == subject:
-            p = theta[inside[:, t] & sat].sum() / theta[inside[:, t]].sum()
-            log_none += np.log1p(-p) if p < 1 else -np.inf
-    return -np.expm1(log_none)
-
-
-@pytest.mark.parametrize("rule_id", ["RW-005", "RW-007", "RW-003"])
-def test_grouped_model_equals_enumeration(ctx, rule_id) -> None:  # type: ignore[no-untyped-def]
+@pytest.mark.parametrize("rule_id", ["RW-005", "RW-007", "RW-003", "RW-012c", "TS-001",
+                                     "RB-004"])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_grouped_model_equals_enumeration(ctx, rule_id, seed) -> None:  # type: ignore[no-untyped-def]
+    """Random literals over the rule's own predicates (so its cubes and exceptions are hit)."""
     m = _model(ctx, rule_id)
-    assert m.language.T <= 10
-    lits = [Lit("Vehicle", ("v1",)), Lit("Intersection", ("i1",)),
-            Lit("CrossTraffic", ("v2", "v1")), Lit("FacesRed", ("v2",)),
-            Lit("Approaching", ("v2", "i1"), Kind.REPORTED_FALSE), Lit("Hazard", ("v2", "v1"))]
-    ev = Evidence(("v1", "v2", "i1"), _values(lits, ctx))
-    grouped = score_rule(m, ev, Prior(), ("v1", "v2"))
-    for i, subject in enumerate(("v1", "v2")):
+    assert m.language.T <= 12
+    rng = np.random.default_rng(seed)
+    ents = ("a", "b", "c")
+    values = {}
+    for pred, pos in m.language.slots:
+        for args in itertools.permutations(ents, max(len(pos), 1)):
+            if len(pos) == 2 and pos[0] == pos[1]:
+                args = (args[0], args[0])
+            if rng.random() < 0.35:
+                values[(pred, args[:len(pos)])] = bool(rng.random() < 0.6)
+    ev = Evidence(ents, values)
+    grouped = score_rule(m, ev, Prior(), ents)
+    for i, subject in enumerate(ents):
         assert grouped.activation[i] == pytest.approx(
-            _enumerated_activation(m, ev, Prior(), subject), rel=1e-9, abs=1e-12)
+            enumerated_activation(m, ev, Prior(), subject), rel=1e-9, abs=1e-12)
 
 
 def test_atom_in_no_rule_has_zero_gain(ctx) -> None:  # type: ignore[no-untyped-def]
     rnd = _small(ctx)
     know = [as_lit(f) for f in rnd.view("v2")]
-    scorer = enc.Scorer(ctx.models, ctx.corpus.vocabulary, know, {}, enc.Options())
+    scorer = enc.Scorer(ctx.models, ctx.vocab, know, {}, enc.Options())
     # every observable occurs in some corpus rule: take one in none of the rules in play
-    unused = set(ctx.corpus.vocabulary.predicates) - set(scorer.by_pred)
-    atom = next(Lit(p, ("v2", "p1")[:ctx.corpus.vocabulary.predicates[p].arity])
+    unused = set(ctx.vocab.predicates) - set(scorer.by_pred)
+    atom = next(Lit(p, ("v2", "p1")[:ctx.vocab.predicates[p].arity])
                 for p in sorted(unused)
-                if ctx.corpus.vocabulary.predicates[p].observable and p not in ctx.sort_preds
-                and ctx.corpus.vocabulary.predicates[p].arity in (1, 2))
+                if ctx.vocab.predicates[p].observable and p not in ctx.sort_preds
+                and ctx.vocab.predicates[p].arity in (1, 2))
     loss = {r: scorer.rule_loss(r, c) for r, c in scorer.beliefs([]).items()}
-    code = code_for(ctx.corpus.vocabulary, 4)
+    code = code_for(ctx.vocab, 4)
     assert enc._gain(scorer, enc.Unit((atom,)), [], set(), loss, code) == 0.0
 
 
 @pytest.mark.parametrize("path", ROUNDS, ids=[p.stem for p in ROUNDS])
 def test_full_never_misses_and_none_misses_cross_view_duties(ctx, path) -> None:  # type: ignore[no-untyped-def]
-    rnd, diags = load_round(path, ctx.corpus.vocabulary)
+    rnd, diags = load_round(path, ctx.vocab)
     assert rnd is not None, diags
     full = run_round(ctx, rnd, "full", 25)
     assert all(not v.missing for v in full.vehicles)
@@ -180,7 +166,7 @@ def test_semantic_round_is_deterministic_and_sends_the_hidden_premise(ctx) -> No
 
 
 def test_uniform_is_seeded(ctx) -> None:  # type: ignore[no-untyped-def]
-    rnd, _ = load_round(ROUNDS[0], ctx.corpus.vocabulary)
+    rnd, _ = load_round(ROUNDS[0], ctx.vocab)
     one = run_round(ctx, rnd, "uniform", 10, seed=3)
     assert one == run_round(ctx, rnd, "uniform", 10, seed=3)
     assert one != run_round(ctx, rnd, "uniform", 10, seed=4)

@@ -26,6 +26,7 @@ from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.formula import Atom
 from golsc_rules.ir.program import Kind, Lit
 from golsc_rules.ir.rounds import Round
+from golsc_rules.ir.vocabulary import Vocabulary
 
 OTHER_WEIGHT = 0.25  # [choice] weight of a duty that names the vehicle but binds another
 
@@ -34,7 +35,7 @@ OTHER_WEIGHT = 0.25  # [choice] weight of a duty that names the vehicle but bind
 class Context:
     """What every round over one corpus shares: the engine, the rule models, caches."""
 
-    corpus: Corpus
+    vocab: Vocabulary
     engine: Engine
     models: tuple[RuleModel, ...]
     sort_preds: frozenset[str]
@@ -46,9 +47,13 @@ class Context:
 
 
 def make_context(corpus: Corpus) -> Context:
-    engine = compile_program(corpus)
-    return Context(corpus, engine, rule_models(engine.program, corpus.vocabulary),
-                   enc.sort_predicates(corpus.vocabulary),
+    """The context of a corpus: its rules compiled once, with their rule models."""
+    return context_for(compile_program(corpus), corpus.vocabulary)
+
+
+def context_for(engine: Engine, vocab: Vocabulary) -> Context:
+    """The context of a compiled program over a vocabulary (a corpus, or generated rules)."""
+    return Context(vocab, engine, rule_models(engine.program, vocab), enc.sort_predicates(vocab),
                    frozenset(enc.premise_names(engine.program)))
 
 
@@ -131,7 +136,7 @@ def select_uplink(ctx: Context, knowledge: Sequence[Lit], strategy: str, k: int 
     elif strategy == "premise":
         atoms = enc.premise_pick(cands, k, seed, set(ctx.premises))
     else:
-        scorer = enc.Scorer(ctx.models, ctx.corpus.vocabulary, cands,
+        scorer = enc.Scorer(ctx.models, ctx.vocab, cands,
                             proved_by(ctx, knowledge), options, ctx.cache,
                             lambda atoms: proved_by(ctx, atoms))
         units = enc.bundles(ctx.engine.program, cands, ctx.sort_preds) if options.bundles else ()
@@ -176,7 +181,7 @@ def _downlink_gains(ctx: Context, rsu: Closure, vehicle: str, uplink: Sequence[L
     proves the duty, else the model's activation of the deriving rule for the duty's subject
     on that uplink; sending makes it 1 (distortion: w_d (1 - b_d); gamma-s: b_d (1 - b_d))."""
     local = ctx.engine.closure(list(uplink))
-    values = enc.evidence_values(list(uplink), ctx.corpus.vocabulary)
+    values = enc.evidence_values(list(uplink), ctx.vocab)
     ents = tuple(sorted({x for a in uplink for x in a.args} | {x for a in cands for x in a.args}))
     ev = Evidence(ents, values)
     out = []
@@ -201,7 +206,7 @@ def run_round(ctx: Context, rnd: Round, strategy: str, k: int | None, seed: int 
     options = options or enc.Options()
     if strategy not in enc.STRATEGIES:
         raise ValueError(f"unknown strategy {strategy!r}")
-    code = code_for(ctx.corpus.vocabulary, len(rnd.entities))
+    code = code_for(ctx.vocab, len(rnd.entities))
     full_fusion = fuse(ctx.engine, rnd.sources())
     full = ctx.engine.closure(list(full_fusion.facts))
     relevant_ul: set[Lit] = set()

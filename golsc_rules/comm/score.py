@@ -52,7 +52,7 @@ class ScoreReport:
 
 def score_vehicle(ctx: Context, rnd: Round, vehicle: str, k: int, options: enc.Options
                   ) -> ScoreReport:
-    vocab = ctx.corpus.vocabulary
+    vocab = ctx.vocab
     knowledge = sorted(dict.fromkeys(as_lit(f) for f in rnd.view(vehicle)), key=sort_key)
     scorer = enc.Scorer(ctx.models, vocab, knowledge, proved_by(ctx, knowledge), options,
                         ctx.cache, lambda atoms: proved_by(ctx, atoms))

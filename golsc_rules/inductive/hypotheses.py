@@ -49,6 +49,11 @@ class RuleModel:
         return frozenset(self.language.slots[s][0] for t in self.terms for s, _ in t.body)
 
     @cached_property
+    def used_mask(self) -> int:
+        """`slots_used` as a bit mask."""
+        return sum(1 << s for s in self.slots_used)
+
+    @cached_property
     def slots_used(self) -> frozenset[int]:
         """The slots the antecedent mentions."""
         return frozenset(s for t in self.terms for c in (t.body, *t.exceptions) for s, _ in c)

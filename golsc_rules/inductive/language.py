@@ -16,6 +16,7 @@ Cubes are tuples of ``(slot, value)`` pairs sorted by slot: a conjunction of slo
 
 from __future__ import annotations
 
+import functools
 import itertools
 from collections import Counter
 from collections.abc import Mapping, Sequence
@@ -118,12 +119,12 @@ class Partition:
     """Leaves of types with one membership pattern across the distinct observation cubes.
 
     ``leaves[l]``: the slot literals a leaf fixes (its types are every completion of the free
-    slots); ``member[l, c]``: the leaf lies inside distinct cube ``c``; ``cubes[c]`` and
+    slots), as bit masks ``(fixed, values)`` (`cube_of` turns one into a cube); ``member[l, c]``: the leaf lies inside distinct cube ``c``; ``cubes[c]`` and
     ``mult[c]``: the distinct cubes and how many observations have each.
     """
 
     T: int
-    leaves: tuple[Cube, ...]
+    leaves: tuple[tuple[int, int], ...]
     member: np.ndarray
     cubes: tuple[Cube, ...]
     mult: np.ndarray
@@ -131,7 +132,7 @@ class Partition:
     @property
     def log2_sizes(self) -> np.ndarray:
         """log2 of the number of types in each leaf."""
-        return np.array([self.T - len(leaf) for leaf in self.leaves], dtype=float)
+        return np.array([self.T - f.bit_count() for f, _ in self.leaves], dtype=float)
 
 
 def distinct(cubes: Sequence[Cube]) -> tuple[tuple[Cube, ...], np.ndarray, np.ndarray]:
@@ -154,8 +155,8 @@ def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray) -> Partition:
     leaves come out in one fixed order. Cubes and assignments are bit masks (fixed slots,
     their values) for speed.
     """
-    masks = [_masks(c) for c in cubes]
-    leaves: list[Cube] = []
+    cube_masks = [masks(c) for c in cubes]
+    leaves: list[tuple[int, int]] = []
     inside: list[list[int]] = []
     stack: list[tuple[int, int, tuple[int, ...], tuple[int, ...]]] = [
         (0, 0, tuple(range(len(cubes))), ())]
@@ -164,7 +165,7 @@ def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray) -> Partition:
         still = []
         ins_l = list(ins)
         for c in undecided:
-            cf, cv = masks[c]
+            cf, cv = cube_masks[c]
             if (vals ^ cv) & cf & fixed:
                 continue  # contradicts the node: no type of it is in the cube
             if cf & ~fixed:
@@ -172,10 +173,10 @@ def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray) -> Partition:
             else:
                 ins_l.append(c)
         if not still:
-            leaves.append(_cube_of(fixed, vals))
+            leaves.append((fixed, vals))
             inside.append(ins_l)
             continue
-        open_ = masks[still[0]][0] & ~fixed
+        open_ = cube_masks[still[0]][0] & ~fixed
         bit = open_ & -open_
         rest = tuple(still)
         stack.append((fixed | bit, vals, rest, tuple(ins_l)))  # popped second: value False
@@ -186,7 +187,8 @@ def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray) -> Partition:
     return Partition(T, tuple(leaves), member, tuple(cubes), np.asarray(mult, dtype=float))
 
 
-def _masks(cube: Cube) -> tuple[int, int]:
+def masks(cube: Cube) -> tuple[int, int]:
+    """A cube as bit masks: the slots it fixes, and which of them it makes true."""
     fixed = vals = 0
     for s, v in cube:
         fixed |= 1 << s
@@ -195,7 +197,8 @@ def _masks(cube: Cube) -> tuple[int, int]:
     return fixed, vals
 
 
-def _cube_of(fixed: int, vals: int) -> Cube:
+def cube_of(fixed: int, vals: int) -> Cube:
+    """The cube of bit masks: the fixed slots and their values."""
     out = []
     while fixed:
         bit = fixed & -fixed
@@ -219,11 +222,17 @@ def wmc(terms: Sequence[Term], given: Cube, rates: np.ndarray) -> float:
     terms (a rule has at most a few clauses), each conjunction of terms a single term."""
     g = dict(given)
     total = 0.0
-    for r in range(1, len(terms) + 1):
-        sign = 1.0 if r % 2 else -1.0
-        for combo in itertools.combinations(terms, r):
-            total += sign * _term_probability(_conjoin(combo), g, rates)
+    for sign, term in _inclusion_exclusion(tuple(terms)):
+        total += sign * _term_probability(term, g, rates)
     return min(1.0, max(0.0, total))
+
+
+@functools.lru_cache(maxsize=4096)
+def _inclusion_exclusion(terms: tuple[Term, ...]) -> tuple[tuple[float, Term | None], ...]:
+    """The signed conjunctions of every non-empty subset of the terms (made once per rule)."""
+    return tuple((1.0 if r % 2 else -1.0, _conjoin(combo))
+                 for r in range(1, len(terms) + 1)
+                 for combo in itertools.combinations(terms, r))
 
 
 def _conjoin(terms: Sequence[Term]) -> Term | None:

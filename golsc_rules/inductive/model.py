@@ -27,6 +27,7 @@ from golsc_rules.inductive.language import (
     Cube,
     Partition,
     cube_mass,
+    cube_of,
     distinct,
     observation_cubes,
     partition,
@@ -86,16 +87,18 @@ class WmcCache:
     """P(antecedent | leaf) per rule and leaf (restricted to the slots the antecedent uses)."""
 
     def __init__(self) -> None:
-        self._found: dict[tuple[str, str, Cube], tuple[float, float]] = {}
+        self._found: dict[tuple[str, str, int, int], tuple[float, float]] = {}
 
-    def get(self, model: RuleModel, prior: Prior, leaf: Cube, rates: np.ndarray
+    def get(self, model: RuleModel, prior: Prior, leaf: tuple[int, int], rates: np.ndarray
             ) -> tuple[float, float]:
-        used = model.slots_used
-        key = (model.rule_id, prior.name, tuple(x for x in leaf if x[0] in used))
+        used = model.used_mask
+        fixed = leaf[0] & used
+        key = (model.rule_id, prior.name, fixed, leaf[1] & fixed)
         found = self._found.get(key)
         if found is None:
-            uniform = wmc(model.terms, key[2], np.full(len(rates), 0.5))
-            weighted = uniform if prior.name == "symmetric" else wmc(model.terms, key[2], rates)
+            given = cube_of(fixed, key[3])
+            uniform = wmc(model.terms, given, np.full(len(rates), 0.5))
+            weighted = uniform if prior.name == "symmetric" else wmc(model.terms, given, rates)
             found = self._found[key] = (uniform, weighted)
         return found
 
@@ -124,7 +127,10 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     leaf_fixed = lang.T - log2_sizes
     soft = (part.member * np.exp2(fixed[None, :] - leaf_fixed[:, None])) @ mult
     rates = prior.slot_rates(model)
-    gamma = np.array([cube_mass(leaf, rates) for leaf in part.leaves])
+    if prior.name == "symmetric":
+        gamma = np.exp2(log2_sizes - lang.T)
+    else:
+        gamma = np.array([cube_mass(cube_of(*leaf), rates) for leaf in part.leaves])
     omega = dials.w_bar / 2.0 ** lang.T  # mean width as a fraction of K
     pa = np.array([cache.get(model, prior, leaf, rates) for leaf in part.leaves]).reshape(-1, 2)
     prior_w = prior.lam * gamma / omega if omega > 0 else np.zeros_like(gamma)
