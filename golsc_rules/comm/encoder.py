@@ -287,6 +287,11 @@ def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: 
            code: Code) -> Selection:
     """Lazy greedy by gain per bit until k atoms (or no candidate is left).
 
+    Every objective is a sum of non-negative per-rule losses, so a unit's gain is at most the
+    loss of the rules it touches, per bit: units start in the queue with that bound and are
+    scored exactly only when they reach the top (a unit whose touched rules have no loss left
+    is never scored while better ones remain).
+
     A sort fact is not a unit on its own [choice]: it travels in the bundles of the premises it
     guards (alone it moves every rule's hypotheses a little and none decisively)."""
     chosen: list[Lit] = []
@@ -298,8 +303,8 @@ def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: 
     singles = [Unit((a,)) for a in sorted(candidates, key=sort_key) if a.pred not in sort_preds]
     pool = list(dict.fromkeys(singles + list(units)))
     heap: list[tuple[float, tuple, int, int]] = []
-    for i, u in enumerate(pool):
-        heap.append((-_gain(scorer, u, chosen, have, loss, code), u.key, i, 0))
+    for i, u in enumerate(pool):  # first an upper bound: a gain cannot exceed the loss it touches
+        heap.append((-_bound(scorer, u, loss, code), u.key, i, -1))
     heapq.heapify(heap)
     steps: list[Step] = []
     while heap and len(chosen) < k:
@@ -324,6 +329,12 @@ def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: 
     if scorer.options.objective == "gamma-s":
         gamma = base_h - final
     return Selection(tuple(chosen), code.length(chosen), tuple(steps), gamma)
+
+
+def _bound(scorer: Scorer, unit: Unit, loss: Mapping[str, float], code: Code) -> float:
+    """An upper bound of the unit's gain per bit before anything is chosen."""
+    affected = scorer.affected(list(unit.atoms))
+    return sum(loss[scorer.models[i].rule_id] for i in affected) / code.length(list(unit.atoms))
 
 
 def _gain(scorer: Scorer, unit: Unit, chosen: list[Lit], have: set[Lit],
