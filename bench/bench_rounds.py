@@ -35,7 +35,9 @@ def configs(calibrated: Prior) -> list[tuple[str, str, Options]]:
             ("semantic distortion symmetric", "semantic", Options("distortion")),
             ("semantic distortion calibrated", "semantic", Options("distortion",
                                                                    prior=calibrated)),
-            ("semantic gamma-s symmetric", "semantic", Options("gamma-s"))]
+            ("semantic gamma-s symmetric", "semantic", Options("gamma-s")),
+            ("semantic shortfall symmetric, generalization", "semantic",
+             Options("shortfall", family="generalization"))]
 
 
 def main() -> None:

@@ -212,3 +212,40 @@ def test_score_and_calibrate_commands(tmp_path: Path) -> None:
     out = _cli("score", str(path), "--prior", "calibrated", "--priors", str(priors),
                "--budget", "2", "--format", "json")
     assert out.returncode == 0, out.stderr
+
+
+def _critical(rep) -> list[str]:  # type: ignore[no-untyped-def]
+    return [m for v in rep.vehicles for m in v.missing if m.startswith(("MustStop", "MustYield"))]
+
+
+def test_semantic_keeps_every_stop_and_yield_duty_on_round_02(ctx) -> None:  # type: ignore[no-untyped-def]
+    """The short version of the slow sweep below (the truck sees the pedestrian in v1's path)."""
+    rnd, _ = load_round(ROOT / "corpus" / "rounds" / "02-pedestrian-truck.json", ctx.vocab)
+    rep = run_round(ctx, rnd, "semantic", 25)
+    assert not _critical(rep)
+    t1 = next(v for v in rep.vehicles if v.name == "t1")
+    assert "InPathOf(p1, v1)" in t1.uplink and len(t1.uplink) == 25
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("path", ROUNDS, ids=[p.stem for p in ROUNDS])
+def test_semantic_keeps_every_stop_and_yield_duty(ctx, path) -> None:  # type: ignore[no-untyped-def]
+    rnd, _ = load_round(path, ctx.vocab)
+    rep = run_round(ctx, rnd, "semantic", 25)
+    assert not _critical(rep)
+    srs = [v.ul_sr for v in rep.vehicles if v.ul_sr is not None]
+    assert sum(srs) / len(srs) >= 0.85
+
+
+@pytest.mark.parametrize("seed", [11, 12])
+def test_generated_rounds(ctx, seed) -> None:  # type: ignore[no-untyped-def]
+    """Held-out rounds from the seeded generator: full misses nothing, semantic is repeatable."""
+    from golsc_rules.comm.generate import random_round
+
+    data = random_round(ctx.vocab, seed, 2, 6, 30, ctx.engine.program)
+    rnd, diags = parse_round(decode_source(json.dumps(data).encode(), "gen.json"), ctx.vocab)
+    assert rnd is not None, diags
+    assert all(not v.missing for v in run_round(ctx, rnd, "full", 10).vehicles)
+    a = run_round(ctx, rnd, "semantic", 5, options=enc.Options(objective="distortion"))
+    assert a == run_round(ctx, rnd, "semantic", 5, options=enc.Options(objective="distortion"))
+    assert all(len(v.uplink) <= 5 and len(v.downlink) <= 5 for v in a.vehicles)

@@ -98,7 +98,7 @@ def _sr(x: float | None) -> str:
 def score(round_file: Annotated[Path, typer.Argument(help="A round file (JSON).")],
           vehicle: Annotated[Optional[str], typer.Option(
               "--for", help="The sending vehicle (default: the first view).")] = None,
-          budget: BudgetOpt = 25, objective: ObjectiveOpt = Objective.distortion,
+          budget: BudgetOpt = 25, objective: ObjectiveOpt = Objective.shortfall,
           prior: PriorOpt = PriorName.symmetric, priors: PriorsOpt = None,
           family: FamilyOpt = Family.activation, output_format: FormatOpt = Fmt.text,
           top: Annotated[int, typer.Option("--top", help="Hypotheses and gains shown "
@@ -159,7 +159,7 @@ def round_(round_file: Annotated[Path, typer.Argument(help="A round file (JSON).
            budget: BudgetOpt = 25,
            seed: Annotated[int, typer.Option("--seed", help="Seed of the random "
                                              "strategies.")] = 0,
-           objective: ObjectiveOpt = Objective.distortion,
+           objective: ObjectiveOpt = Objective.shortfall,
            prior: PriorOpt = PriorName.symmetric, priors: PriorsOpt = None,
            family: FamilyOpt = Family.activation, output_format: FormatOpt = Fmt.text,
            rules: RulesOpt = None, vocab: VocabOpt = None) -> None:

@@ -46,7 +46,7 @@ PRIORS = ("symmetric", "calibrated")
 class Options:
     """The semantic encoder's options (every choice of probability-model.md, kept)."""
 
-    objective: str = "distortion"
+    objective: str = "shortfall"  # the best measured (docs/inductive.md)
     family: str = "activation"
     prior: Prior = field(default_factory=Prior)
     bundles: bool = True
