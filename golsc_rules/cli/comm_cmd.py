@@ -9,8 +9,13 @@ from typing import Annotated, Any, Optional
 
 import typer
 
-from golsc_rules.cli.common import EXIT_USAGE, RulesOpt, VocabOpt, load_corpus_or_exit, \
-    print_diagnostics
+from golsc_rules.cli.common import (
+    EXIT_USAGE,
+    RulesOpt,
+    VocabOpt,
+    load_corpus_or_exit,
+    load_round_or_exit,
+)
 
 
 class Fmt(str, Enum):
@@ -60,17 +65,6 @@ def register(app: typer.Typer) -> None:
     app.command("calibrate")(calibrate)
 
 
-def _load_round(path: Path, corpus: Any) -> Any:
-    from golsc_rules.ir.corpus import display_path
-    from golsc_rules.ir.rounds import load_round
-
-    rnd, diags = load_round(path, corpus.vocabulary, display_path(path))
-    if rnd is None:
-        print_diagnostics(diags or [])
-        raise typer.Exit(EXIT_USAGE)
-    return rnd
-
-
 def _options(objective: Objective, prior: PriorName, priors: Optional[Path], family: Family
              ) -> Any:
     from golsc_rules.comm.calibrate import load_priors
@@ -109,7 +103,7 @@ def score(round_file: Annotated[Path, typer.Argument(help="A round file (JSON)."
     from golsc_rules.comm.score import score_vehicle
 
     corpus = load_corpus_or_exit(rules, vocab)
-    rnd = _load_round(round_file, corpus)
+    rnd = load_round_or_exit(round_file, corpus)
     who = vehicle or rnd.vehicles[0]
     if who not in rnd.vehicles:
         typer.echo(f"error: {who!r} has no view in {round_file}", err=True)
@@ -167,7 +161,7 @@ def round_(round_file: Annotated[Path, typer.Argument(help="A round file (JSON).
     from golsc_rules.comm.round import make_context, run_round
 
     corpus = load_corpus_or_exit(rules, vocab)
-    rnd = _load_round(round_file, corpus)
+    rnd = load_round_or_exit(round_file, corpus)
     rep = run_round(make_context(corpus), rnd, strategy.value, budget, seed,
                     _options(objective, prior, priors, family))
     if output_format is Fmt.json:
@@ -215,7 +209,7 @@ def calibrate(round_files: Annotated[list[Path], typer.Argument(help="Recorded r
 
     corpus = load_corpus_or_exit(rules, vocab)
     paths = sorted(round_files)
-    rounds = [_load_round(p, corpus) for p in paths]
+    rounds = [load_round_or_exit(p, corpus) for p in paths]
     rates = base_rates(compile_program(corpus), corpus.vocabulary, rounds)
     text = json.dumps(priors_json(rates, paths, Prior()), indent=2) + "\n"
     tmp = output.with_name(output.name + ".tmp")

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Collection
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Optional
+from typing import TYPE_CHECKING, Annotated, Optional, TypeVar
 
 import typer
 
@@ -13,10 +13,12 @@ from golsc_rules.errors import Diagnostic, GolscError, Severity
 
 if TYPE_CHECKING:
     from golsc_rules.ir.corpus import Corpus
+    from golsc_rules.ir.rounds import Round
     from golsc_rules.ir.scene import Scene
     from golsc_rules.syntax.source import Source
 
 EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
+T = TypeVar("T")
 
 RulesOpt = Annotated[Optional[list[Path]], typer.Option(
     "--rules", help="Rule files or folders (default: the bundled corpus).", show_default=False)]
@@ -78,11 +80,24 @@ def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]]
 
 def load_scene_or_exit(path: Path, corpus: Corpus) -> Scene:
     """A scene file checked against the corpus's vocabulary, or exit 2 with its diagnostics."""
-    from golsc_rules.ir.corpus import display_path
     from golsc_rules.ir.scene import load_scene
 
-    scene, diags = load_scene(path, corpus.vocabulary, display_path(path))
-    if scene is None:
+    return _load_or_exit(load_scene, path, corpus)
+
+
+def load_round_or_exit(path: Path, corpus: Corpus) -> Round:
+    """A round file checked against the corpus's vocabulary, or exit 2 with its diagnostics."""
+    from golsc_rules.ir.rounds import load_round
+
+    return _load_or_exit(load_round, path, corpus)
+
+
+def _load_or_exit(load: Callable[..., tuple[T | None, list[Diagnostic]]], path: Path,
+                  corpus: Corpus) -> T:
+    from golsc_rules.ir.corpus import display_path
+
+    found, diags = load(path, corpus.vocabulary, display_path(path))
+    if found is None:
         print_diagnostics(diags or [])
         raise typer.Exit(EXIT_USAGE)
-    return scene
+    return found

@@ -127,20 +127,29 @@ def select_uplink(ctx: Context, knowledge: Sequence[Lit], strategy: str, k: int 
                   seed: str, code: Code, options: enc.Options) -> enc.Selection:
     """A vehicle's uplink message under a strategy."""
     cands = sorted(dict.fromkeys(knowledge), key=sort_key)
-    if strategy == "none" or k == 0:
+    plain = _baseline(ctx, cands, strategy, k, seed, code)
+    if plain is not None or k is None:
+        return plain or enc.Selection((), 0)
+    scorer = enc.Scorer(ctx.models, ctx.vocab, cands, proved_by(ctx, knowledge), options,
+                        ctx.cache, lambda atoms: proved_by(ctx, atoms))
+    units = enc.bundles(ctx.engine.program, cands, ctx.sort_preds) if options.bundles else ()
+    return enc.greedy(scorer, cands, units, k, code)
+
+
+def _baseline(ctx: Context, cands: Sequence[Lit], strategy: str, k: int | None, seed: str,
+              code: Code) -> enc.Selection | None:
+    """The message of `none`, `full`, `uniform` and `premise` (and of any strategy when the
+    budget holds every candidate); None for the semantic encoder to choose."""
+    if strategy == "none" or k == 0 or not cands:
         return enc.Selection((), 0)
     if strategy == "full" or k is None or k >= len(cands):
-        return enc.Selection(tuple(cands), code.length(cands))
+        return enc.Selection(tuple(cands), code.length(list(cands)))
     if strategy == "uniform":
         atoms = enc.random_pick(cands, k, seed)
     elif strategy == "premise":
         atoms = enc.premise_pick(cands, k, seed, set(ctx.premises))
     else:
-        scorer = enc.Scorer(ctx.models, ctx.vocab, cands,
-                            proved_by(ctx, knowledge), options, ctx.cache,
-                            lambda atoms: proved_by(ctx, atoms))
-        units = enc.bundles(ctx.engine.program, cands, ctx.sort_preds) if options.bundles else ()
-        return enc.greedy(scorer, cands, units, k, code)
+        return None
     return enc.Selection(atoms, code.length(list(atoms)))
 
 
@@ -157,22 +166,14 @@ def select_downlink(ctx: Context, rsu: Closure, vehicle: str, uplink: Sequence[L
                     ) -> enc.Selection:
     """The roadside unit's message to one vehicle: duties of d_R that name it."""
     cands = [a for a in _duties(rsu) if vehicle in a.args]
-    if strategy == "none" or k == 0 or not cands:
-        return enc.Selection((), 0)
-    if strategy == "full" or k is None or k >= len(cands):
-        return enc.Selection(tuple(cands), code.length(cands))
-    if strategy == "uniform":
-        atoms = enc.random_pick(cands, k, seed)
-    elif strategy == "premise":
-        atoms = enc.premise_pick(cands, k, seed, set(ctx.premises))
-    else:
-        gains = _downlink_gains(ctx, rsu, vehicle, uplink, cands, code, options)
-        order = sorted(range(len(cands)), key=lambda i: (-gains[i], sort_key(cands[i])))
-        atoms = tuple(cands[i] for i in order[:k])
-        steps = tuple(enc.Step((cands[i],), None, gains[i], code.bits(cands[i]))
-                      for i in order[:k])
-        return enc.Selection(atoms, code.length(list(atoms)), steps)
-    return enc.Selection(atoms, code.length(list(atoms)))
+    plain = _baseline(ctx, cands, strategy, k, seed, code)
+    if plain is not None or k is None:
+        return plain or enc.Selection((), 0)
+    gains = _downlink_gains(ctx, rsu, vehicle, uplink, cands, code, options)
+    order = sorted(range(len(cands)), key=lambda i: (-gains[i], sort_key(cands[i])))[:k]
+    atoms = tuple(cands[i] for i in order)
+    steps = tuple(enc.Step((cands[i],), None, gains[i], code.bits(cands[i])) for i in order)
+    return enc.Selection(atoms, code.length(list(atoms)), steps)
 
 
 def _downlink_gains(ctx: Context, rsu: Closure, vehicle: str, uplink: Sequence[Lit],

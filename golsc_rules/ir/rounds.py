@@ -16,12 +16,19 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from golsc_rules.errors import Diagnostic, GolscError, Span, error
+from golsc_rules.errors import Diagnostic, Span, error
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.formula import Atom
-from golsc_rules.ir.scene import _locate, _parse_fact, check_entities, sort_facts, validate_facts
+from golsc_rules.ir.scene import (
+    _locate,
+    _parse_fact,
+    check_entities,
+    read_source_file,
+    sort_facts,
+    validate_facts,
+)
 from golsc_rules.ir.vocabulary import Exclusion, Pattern, Vocabulary
-from golsc_rules.syntax.source import Source, decode_source
+from golsc_rules.syntax.source import Source
 
 RSU = "rsu"  # the roadside unit's name among the sources
 VEHICLE = "vehicle"  # the sort whose members (and subsorts') have views
@@ -375,10 +382,5 @@ def _first(src: Source) -> Span:
 def load_round(path: Path, vocab: Vocabulary, display: str | None = None
                ) -> tuple[Round | None, list[Diagnostic]]:
     """Read and validate a round file."""
-    try:
-        src = decode_source(path.read_bytes(), display or str(path))
-    except GolscError as exc:
-        return None, exc.diagnostics
-    except OSError as exc:
-        return None, [error("E110", f"cannot read {path}: {exc.strerror}", None, "check the path")]
-    return parse_round(src, vocab)
+    src, diags = read_source_file(path, display)
+    return (None, diags) if src is None else parse_round(src, vocab)

@@ -196,13 +196,20 @@ def _check_consistency(vocab: Vocabulary, facts: list[GroundLiteral], where: str
     return out
 
 
-def load_scene(path: Path, vocab: Vocabulary, display: str | None = None
-               ) -> tuple[Scene | None, list[Diagnostic]]:
-    """Read and validate a scene file."""
+def read_source_file(path: Path, display: str | None = None
+                     ) -> tuple[Source | None, list[Diagnostic]]:
+    """A file's text as a `Source`, or the diagnostic that says why it cannot be read (E110,
+    or a decoding error): scenes and rounds alike."""
     try:
-        src = decode_source(path.read_bytes(), display or str(path))
+        return decode_source(path.read_bytes(), display or str(path)), []
     except GolscError as exc:
         return None, exc.diagnostics
     except OSError as exc:
         return None, [error("E110", f"cannot read {path}: {exc.strerror}", None, "check the path")]
-    return parse_scene(src, vocab)
+
+
+def load_scene(path: Path, vocab: Vocabulary, display: str | None = None
+               ) -> tuple[Scene | None, list[Diagnostic]]:
+    """Read and validate a scene file."""
+    src, diags = read_source_file(path, display)
+    return (None, diags) if src is None else parse_scene(src, vocab)
