@@ -189,6 +189,9 @@ def test_round_command_json_fields_and_bytes(tmp_path: Path) -> None:
     data = json.loads(first.stdout)
     for v in data["vehicles"].values():
         assert {"holds", "missing", "uplink", "downlink", "ul_sr", "dl_sr", "bits"} <= set(v)
+    semantic = [_cli("round", str(path), "--budget", "3", "--format", "json").stdout
+                for _ in range(2)]
+    assert semantic[0] == semantic[1] and json.loads(semantic[0])["strategy"] == "semantic"
     bad = tmp_path / "bad.json"
     bad.write_text('{"entities": {"v1": "vehicle"}, "views": {"v1": ["Stoped(v1)"]}}')
     out = _cli("round", str(bad))

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import functools
 import itertools
+import math
 from collections import Counter
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -209,7 +210,7 @@ def cube_of(fixed: int, vals: int) -> Cube:
 
 
 # ---- weighted model counting ------------------------------------------------------------------
-def cube_mass(cube: Cube, rates: np.ndarray) -> float:
+def cube_mass(cube: Cube, rates: np.ndarray | Sequence[float]) -> float:
     """The probability of a cube under independent slot rates (rates[s] = P(slot s true))."""
     out = 1.0
     for s, v in cube:
@@ -217,13 +218,18 @@ def cube_mass(cube: Cube, rates: np.ndarray) -> float:
     return out
 
 
-def wmc(terms: Sequence[Term], given: Cube, rates: np.ndarray) -> float:
+def wmc(terms: Sequence[Term], given: Cube, rates: np.ndarray | Sequence[float],
+        memo: dict[tuple[Cube, ...], float] | None = None) -> float:
     """P(t_1 | t_2 | ... | given) under independent slot rates: inclusion-exclusion over the
-    terms (a rule has at most a few clauses), each conjunction of terms a single term."""
+    terms (a rule has at most a few clauses), each conjunction of terms a single term.
+    `memo` keeps P(no exception holds) of exception components between calls with the same
+    rates (one memo per rule and prior)."""
     g = dict(given)
+    r = rates.tolist() if isinstance(rates, np.ndarray) else list(rates)
+    m: dict[tuple[Cube, ...], float] = {} if memo is None else memo
     total = 0.0
     for sign, term in _inclusion_exclusion(tuple(terms)):
-        total += sign * _term_probability(term, g, rates)
+        total += sign * _term_probability(term, g, r, m)
     return min(1.0, max(0.0, total))
 
 
@@ -245,7 +251,8 @@ def _conjoin(terms: Sequence[Term]) -> Term | None:
     return Term(tuple(sorted(body.items())), exc)
 
 
-def _term_probability(term: Term | None, given: dict[int, bool], rates: np.ndarray) -> float:
+def _term_probability(term: Term | None, given: dict[int, bool], rates: Sequence[float],
+                      memo: dict[tuple[Cube, ...], float]) -> float:
     """P(body & no exception | given): the body's free literals times the probability that
     no exception holds, exceptions split into components that share no slot."""
     if term is None:
@@ -268,7 +275,7 @@ def _term_probability(term: Term | None, given: dict[int, bool], rates: np.ndarr
             return 0.0
         residual.append(rest)
     for comp in _components(residual):
-        p *= _none_holds(tuple(comp), rates)
+        p *= _none_holds(tuple(comp), rates, memo)
     return p
 
 
@@ -299,12 +306,22 @@ def _components(cubes: list[Cube]) -> list[list[Cube]]:
     return [g[1] for g in groups]
 
 
-def _none_holds(cubes: tuple[Cube, ...], rates: np.ndarray) -> float:
-    """P(no cube holds), Shannon expansion on the most shared slot."""
+def _none_holds(cubes: tuple[Cube, ...], rates: Sequence[float],
+                memo: dict[tuple[Cube, ...], float]) -> float:
+    """P(no cube holds), Shannon expansion on the most shared slot (memoised)."""
     if not cubes:
         return 1.0
     if len(cubes) == 1:
         return 1.0 - cube_mass(cubes[0], rates)
+    found = memo.get(cubes)
+    if found is not None:
+        return found
+    found = memo[cubes] = _shannon(cubes, rates, memo)
+    return found
+
+
+def _shannon(cubes: tuple[Cube, ...], rates: Sequence[float],
+             memo: dict[tuple[Cube, ...], float]) -> float:
     counts = Counter(s for c in cubes for s, _ in c)
     slot = min(counts, key=lambda s: (-counts[s], s))
     out = 0.0
@@ -321,5 +338,5 @@ def _none_holds(cubes: tuple[Cube, ...], rates: np.ndarray) -> float:
             rest.append(r)
         if not dead:
             w = rates[slot] if v else 1.0 - rates[slot]
-            out += w * float(np.prod([_none_holds(tuple(g), rates) for g in _components(rest)]))
+            out += w * math.prod(_none_holds(tuple(g), rates, memo) for g in _components(rest))
     return out

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 from scipy.special import gammaln
@@ -50,6 +51,11 @@ class Prior:
     b: float = 1.0
     rates: Mapping[str, float] = field(default_factory=dict)  # predicate -> P(true); calibrated
     source: tuple[str, ...] = ()
+
+    @cached_property
+    def key(self) -> str:
+        """What the slot rates depend on (caches of model counts are keyed by it)."""
+        return f"{self.name}:{hash(tuple(sorted(self.rates.items())))}"
 
     @property
     def rho0(self) -> float:
@@ -88,17 +94,20 @@ class WmcCache:
 
     def __init__(self) -> None:
         self._found: dict[tuple[str, str, int, int], tuple[float, float]] = {}
+        self._memos: dict[tuple[str, str], dict] = {}
 
     def get(self, model: RuleModel, prior: Prior, leaf: tuple[int, int], rates: np.ndarray
             ) -> tuple[float, float]:
         used = model.used_mask
         fixed = leaf[0] & used
-        key = (model.rule_id, prior.name, fixed, leaf[1] & fixed)
+        key = (model.rule_id, prior.key, fixed, leaf[1] & fixed)
         found = self._found.get(key)
         if found is None:
             given = cube_of(fixed, key[3])
-            uniform = wmc(model.terms, given, np.full(len(rates), 0.5))
-            weighted = uniform if prior.name == "symmetric" else wmc(model.terms, given, rates)
+            uniform = wmc(model.terms, given, [0.5] * len(rates),
+                          self._memos.setdefault((model.rule_id, "symmetric"), {}))
+            weighted = uniform if prior.name == "symmetric" else wmc(
+                model.terms, given, rates, self._memos.setdefault((model.rule_id, prior.key), {}))
             found = self._found[key] = (uniform, weighted)
         return found
 
