@@ -285,12 +285,16 @@ def sort_predicates(vocab: Vocabulary) -> frozenset[str]:
 # ---- selection --------------------------------------------------------------------------------
 def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: int,
            code: Code) -> Selection:
-    """Lazy greedy by gain per bit until k atoms (or no candidate is left).
+    """Greedy by gain per bit until k atoms (or no candidate is left), scored lazily.
 
     Every objective is a sum of non-negative per-rule losses, so a unit's gain is at most the
-    loss of the rules it touches, per bit: units start in the queue with that bound and are
-    scored exactly only when they reach the top (a unit whose touched rules have no loss left
-    is never scored while better ones remain).
+    loss left in the rules it touches, per bit of its new atoms: every unit waits in the queue
+    under that bound, or under its exact gain from an earlier step, and is scored exactly only
+    when it reaches the top. Gains may grow as the message fills (a premise is worth more once
+    the rest of its grounding is sent): after each step the units that complement it (bundles
+    that share an atom with it, bundles of a rule whose loss it changed) go back under their
+    bound, so a completed grounding is never passed over for a stale value; other stale gains
+    are taken as they are (lazy greedy).
 
     A sort fact is not a unit on its own [choice]: it travels in the bundles of the premises it
     guards (alone it moves every rule's hypotheses a little and none decisively)."""
@@ -302,28 +306,39 @@ def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: 
     sort_preds = scorer.sort_preds
     singles = [Unit((a,)) for a in sorted(candidates, key=sort_key) if a.pred not in sort_preds]
     pool = list(dict.fromkeys(singles + list(units)))
-    heap: list[tuple[float, tuple, int, int]] = []
-    for i, u in enumerate(pool):  # first an upper bound: a gain cannot exceed the loss it touches
-        heap.append((-_bound(scorer, u, loss, code), u.key, i, -1))
+    touches = [frozenset(scorer.models[j].rule_id for j in scorer.affected(list(u.atoms)))
+               for u in pool]
+    version = [0] * len(pool)
+    heap = [(-_bound(touches[i], u, have, loss, code), u.key, i, -1, 0)
+            for i, u in enumerate(pool)]
     heapq.heapify(heap)
     steps: list[Step] = []
     while heap and len(chosen) < k:
-        neg, key, i, at = heapq.heappop(heap)
+        neg, key, i, at, ver = heapq.heappop(heap)
         unit = pool[i]
         new = [a for a in unit.atoms if a not in have]
-        if not new or len(new) > k - len(chosen):
+        if ver != version[i] or not new or len(new) > k - len(chosen):
             continue
-        if at != len(steps):  # stale: re-score against the current message
+        if at != len(steps):  # a bound, or a gain from before the last step: score it now
+            version[i] += 1
             heapq.heappush(heap, (-_gain(scorer, unit, chosen, have, loss, code), key, i,
-                                  len(steps)))
+                                  len(steps), version[i]))
             continue
         chosen += new
         have.update(new)
-        affected = scorer.affected(new, chosen[:-len(new)])
-        updated = scorer.beliefs(chosen, affected)
+        updated = scorer.beliefs(chosen, scorer.affected(new, chosen[:-len(new)]))
+        changed = set()
         for r, c in updated.items():
-            loss[r] = scorer.rule_loss(r, c)
+            value = scorer.rule_loss(r, c)
+            if value != loss[r]:
+                changed.add(r)
+            loss[r] = value
         steps.append(Step(tuple(new), unit.rule_id, -neg, code.length(new)))
+        for j, u in enumerate(pool):  # complements of the step go back under their bound
+            if u.rule_id in changed or any(a in have for a in u.atoms):
+                version[j] += 1
+                heapq.heappush(heap, (-_bound(touches[j], u, have, loss, code), u.key, j, -1,
+                                      version[j]))
     final = sum(loss.values())
     gamma = None
     if scorer.options.objective == "gamma-s":
@@ -331,10 +346,13 @@ def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: 
     return Selection(tuple(chosen), code.length(chosen), tuple(steps), gamma)
 
 
-def _bound(scorer: Scorer, unit: Unit, loss: Mapping[str, float], code: Code) -> float:
-    """An upper bound of the unit's gain per bit before anything is chosen."""
-    affected = scorer.affected(list(unit.atoms))
-    return sum(loss[scorer.models[i].rule_id] for i in affected) / code.length(list(unit.atoms))
+def _bound(touches: frozenset[str], unit: Unit, have: set[Lit], loss: Mapping[str, float],
+           code: Code) -> float:
+    """An upper bound of the unit's gain per bit: the loss left in the rules it touches."""
+    new = [a for a in unit.atoms if a not in have]
+    if not new:
+        return float("-inf")
+    return sum(loss[r] for r in touches) / code.length(new)
 
 
 def _gain(scorer: Scorer, unit: Unit, chosen: list[Lit], have: set[Lit],
