@@ -252,3 +252,19 @@ def test_generated_rounds(ctx, seed) -> None:  # type: ignore[no-untyped-def]
     a = run_round(ctx, rnd, "semantic", 5, options=enc.Options(objective="distortion"))
     assert a == run_round(ctx, rnd, "semantic", 5, options=enc.Options(objective="distortion"))
     assert all(len(v.uplink) <= 5 and len(v.downlink) <= 5 for v in a.vehicles)
+
+
+def test_singular_probability(ctx) -> None:  # type: ignore[no-untyped-def]
+    from golsc_rules.inductive.model import singular_probability
+
+    m = _model(ctx, "RW-005")
+    slot = m.language.index[("Approaching", (1, 2))]
+    lits = [Lit("Vehicle", ("v1",)), Lit("Approaching", ("v1", "i1")),
+            Lit("Approaching", ("v2", "i1"), Kind.REPORTED_FALSE)]
+    ev = Evidence(("v1", "v2", "i1"), _values(lits, ctx))
+    assert singular_probability(m, ev, Prior(), ("v1", "i1"), ((slot, True),)) == 1.0
+    assert singular_probability(m, ev, Prior(), ("v2", "i1"), ((slot, True),)) == 0.0
+    unknown = singular_probability(m, ev, Prior(), ("i1", "v1"), ((slot, True),))
+    assert 0.0 < unknown < 1.0
+    both = singular_probability(m, ev, Prior(), ("i1", "v1"), ((slot, True), (slot, False)))
+    assert both == 0.0  # a contradictory conjunction

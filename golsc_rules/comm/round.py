@@ -62,7 +62,7 @@ class Need:
     """An atom a missing duty needed, on which link it was dropped, and who had it."""
 
     atom: str
-    link: str  # "uplink" or "downlink" or "nobody" (no source saw it)
+    link: str  # "uplink" (a vehicle did not send it) or "downlink" (the rsu did not)
     source: str
 
 
@@ -255,7 +255,7 @@ def _vehicle_report(ctx: Context, v: str, knowledge: dict[str, list[Lit]],
     rel_dl = [a for a in full_v if a in rsu]
     got = set(down.atoms)
     dl_sr = sum(1 for a in rel_dl if a in got) / len(rel_dl) if rel_dl else None
-    needs = tuple((atom_text(m), _needs(m, v, knowledge, uplinks, down, rsu, full))
+    needs = tuple((atom_text(m), _needs(m, v, knowledge, uplinks, rsu, full))
                   for m in missing)
     return VehicleReport(v, tuple(atom_text(a) for a in uplinks[v].atoms),
                          tuple(atom_text(a) for a in down.atoms),
@@ -265,7 +265,7 @@ def _vehicle_report(ctx: Context, v: str, knowledge: dict[str, list[Lit]],
 
 
 def _needs(duty: Lit, v: str, knowledge: dict[str, list[Lit]], uplinks: dict[str, enc.Selection],
-           down: enc.Selection, rsu: Closure, full: Closure) -> tuple[Need, ...]:
+           rsu: Closure, full: Closure) -> tuple[Need, ...]:
     """Which dropped atoms would have given the vehicle the duty."""
     if duty in rsu:
         return (Need(atom_text(duty), "downlink", "rsu"),)
@@ -274,8 +274,6 @@ def _needs(duty: Lit, v: str, knowledge: dict[str, list[Lit]], uplinks: dict[str
     for leaf in sorted(leaves(full, duty) - own, key=sort_key):
         holders = [u for u in knowledge if leaf in set(knowledge[u])]
         unsent = [u for u in holders if leaf not in set(uplinks[u].atoms)]
-        if unsent:
+        if unsent:  # (a leaf no vehicle holds is the roadside unit's own fact: not dropped)
             out.append(Need(atom_text(leaf), "uplink", unsent[0]))
-        elif not holders:
-            out.append(Need(atom_text(leaf), "nobody", "rsu"))
     return tuple(out)

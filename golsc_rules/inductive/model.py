@@ -16,6 +16,7 @@ rates, estimated from recorded rounds by ``golsc-rules calibrate``).
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
+import dataclasses
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -27,6 +28,7 @@ from golsc_rules.inductive.hypotheses import RuleModel
 from golsc_rules.inductive.language import (
     Cube,
     Partition,
+    Term,
     cube_mass,
     cube_of,
     distinct,
@@ -87,6 +89,7 @@ class RuleScore:
     leaves: int
     log_c_mean_width: float  # eq:rsdc-softmarg
     log_c_exact: float | None  # eq:rsdc-expectation, complete observations in small languages
+    pairs: dict[tuple[str, ...], float] = field(default_factory=dict)  # p per observation
 
 
 class WmcCache:
@@ -153,7 +156,21 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     return RuleScore(model.rule_id, tuple(subjects), activation,
                      _generalization(part, pa[:, 0], rho, log2_sizes), dials, M,
                      len(part.leaves), _log_c_mean_width(part, soft, log2_sizes, dials, prior, M),
-                     _log_c_exact(part, uniq, mult, lang.T, prior) if exact else None)
+                     _log_c_exact(part, uniq, mult, lang.T, prior) if exact else None,
+                     dict(zip(keys, p_obs.tolist())))
+
+
+def singular_probability(model: RuleModel, evidence: Evidence, prior: Prior,
+                         key: tuple[str, ...], literals: Cube,
+                         cache: WmcCache | None = None) -> float:
+    """c(phi | e) of a singular sentence (probability-model.md 7.1): the conjunction
+    `literals` (slots of the rule's language) about the named observation `key` (a pair
+    ``(a, b)``, or ``(a,)`` in a one-variable language): the posterior predictive mass of its
+    cube within the observation's cube, in the same model as the rule's hypotheses."""
+    sentence = dataclasses.replace(model, rule_id=f"{model.rule_id}|{literals}",
+                                   terms=(Term(tuple(sorted(literals))),))
+    score = score_rule(sentence, evidence, prior, key[:1], cache)
+    return float(score.pairs[key])
 
 
 def _activation(keys: Sequence[tuple[str, ...]], p_obs: np.ndarray, subjects: Sequence[str]
@@ -163,7 +180,7 @@ def _activation(keys: Sequence[tuple[str, ...]], p_obs: np.ndarray, subjects: Se
     for key, p in zip(keys, p_obs):
         if key[0] in log_none:
             log_none[key[0]] += float(np.log1p(-p)) if p < 1.0 else -np.inf
-    return np.array([-np.expm1(log_none[s]) for s in subjects], dtype=float)
+    return np.array([0.0 - np.expm1(log_none[s]) for s in subjects], dtype=float)  # no -0.0
 
 
 def _generalization(part: Partition, p_antecedent: np.ndarray, rho: np.ndarray,
