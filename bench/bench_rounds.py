@@ -1,6 +1,6 @@
 """The selection table over the recorded rounds (docs/inductive.md), and encoder timings.
 
-    python bench/bench_rounds.py [--budget 25] [--out docs/rounds-table.md]
+    python bench/bench_rounds.py [--budget 25] [--generated N] [--out FILE]
 
 For each strategy and option, over corpus/rounds/*.json: mean uplink SR and downlink SR over
 the vehicles that had relevant atoms, duties missed by any vehicle (all, and stop/yield ones),
@@ -10,6 +10,7 @@ bits, and the median wall time of one round. Every number printed here is measur
 from __future__ import annotations
 
 import argparse
+import json
 import statistics
 import time
 from pathlib import Path
@@ -19,7 +20,9 @@ from golsc_rules.comm.encoder import Options
 from golsc_rules.comm.round import make_context, run_round
 from golsc_rules.inductive.model import Prior
 from golsc_rules.ir.corpus import load_corpus
-from golsc_rules.ir.rounds import load_round
+from golsc_rules.comm.generate import random_round
+from golsc_rules.ir.rounds import load_round, parse_round
+from golsc_rules.syntax.source import decode_source
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -40,19 +43,41 @@ def configs(calibrated: Prior) -> list[tuple[str, str, Options]]:
              Options("shortfall", family="generalization"))]
 
 
+def _pct(xs: list[float]) -> str:
+    return f"{100 * statistics.mean(xs):.1f}%" if xs else "-"
+
+
+def _generated(ctx, seed: int):  # type: ignore[no-untyped-def]
+    """A seeded random round over the corpus (3 vehicles, 8 entities, 60 facts, bodies planted)."""
+    data = random_round(ctx.vocab, seed, 3, 8, 60, ctx.engine.program)
+    rnd, diags = parse_round(decode_source(json.dumps(data).encode(), f"generated-{seed}.json"),
+                             ctx.vocab)
+    assert rnd is not None, diags
+    return rnd
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--budget", type=int, default=25)
     ap.add_argument("--out", type=Path, default=None)
+    ap.add_argument("--generated", type=int, default=0, metavar="N",
+                    help="measure on N seeded generated rounds (held out: not the bundled ones)")
+    ap.add_argument("--only", action="append", default=[], metavar="TEXT",
+                    help="only the strategies whose label contains TEXT (repeatable)")
     args = ap.parse_args()
     corpus, _ = load_corpus()
     ctx = make_context(corpus)
-    rounds = [load_round(p, corpus.vocabulary)[0] for p in sorted((ROOT / "corpus" / "rounds")
-                                                                 .glob("*.json"))]
+    if args.generated:
+        rounds = [_generated(ctx, seed) for seed in range(args.generated)]
+    else:
+        rounds = [load_round(p, corpus.vocabulary)[0]
+                  for p in sorted((ROOT / "corpus" / "rounds").glob("*.json"))]
     calibrated = load_priors(ROOT / "corpus" / "vocab" / "priors.json")
     lines = [f"| strategy | uplink SR | downlink SR | duties missed | stop/yield missed | "
              f"bits | median s/round |", "|---|---|---|---|---|---|---|"]
     for label, strategy, opts in configs(calibrated):
+        if args.only and not any(t in label for t in args.only):
+            continue
         ul, dl, missed, critical, bits, times = [], [], 0, 0, 0, []
         for rnd in rounds:
             t = time.perf_counter()
@@ -66,8 +91,7 @@ def main() -> None:
                 missed += len(v.missing)
                 critical += sum(1 for m in v.missing if m.startswith(("MustStop", "MustYield")))
                 bits += v.bits
-        lines.append(f"| {label} | {100 * statistics.mean(ul):.1f}% | "
-                     f"{100 * statistics.mean(dl):.1f}% | {missed} | {critical} | {bits} | "
+        lines.append(f"| {label} | {_pct(ul)} | {_pct(dl)} | {missed} | {critical} | {bits} | "
                      f"{statistics.median(times):.2f} |")
         print(lines[-1], flush=True)
     text = "\n".join(lines) + "\n"

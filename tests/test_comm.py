@@ -268,3 +268,21 @@ def test_singular_probability(ctx) -> None:  # type: ignore[no-untyped-def]
     assert 0.0 < unknown < 1.0
     both = singular_probability(m, ev, Prior(), ("i1", "v1"), ((slot, True), (slot, False)))
     assert both == 0.0  # a contradictory conjunction
+
+
+def test_exact_marginal_equals_the_paper_sum_on_complete_observations(ctx) -> None:  # type: ignore[no-untyped-def]
+    """A one-variable rule fully observed: soft counts are counts, and the grouped exact
+    marginal equals exact.log_marginal_exact on the type counts; the mean-width value differs."""
+    from golsc_rules.inductive.exact import log_marginal_exact
+
+    m = next(m for m in ctx.models if not m.language.pair and 2 <= m.language.T <= 5)
+    ents = ("a", "b", "c", "d")
+    rng = np.random.default_rng(3)
+    values = {(p, (e,)): bool(rng.random() < 0.5) for p, _ in m.language.slots for e in ents}
+    s = score_rule(m, Evidence(ents, values), Prior(), ents, exact=True)
+    T = m.language.T
+    counts = np.zeros(2 ** T)
+    for e in ents:
+        counts[sum(1 << i for i, (p, _) in enumerate(m.language.slots) if values[(p, (e,))])] += 1
+    assert s.log_c_exact == pytest.approx(log_marginal_exact(counts, 0.5, 2.0), rel=1e-9)
+    assert s.log_c_mean_width != pytest.approx(s.log_c_exact, rel=1e-6)

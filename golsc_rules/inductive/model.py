@@ -21,9 +21,9 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
-from scipy.special import gammaln
+from scipy.special import gammaln, logsumexp
+from scipy.stats import binom
 
-from golsc_rules.inductive.exact import log_marginal_exact
 from golsc_rules.inductive.hypotheses import RuleModel
 from golsc_rules.inductive.language import (
     Cube,
@@ -40,7 +40,7 @@ from golsc_rules.inductive.support import Dials, solve_dials
 
 Values = Mapping[tuple[str, tuple[str, ...]], bool]
 
-EXACT_MAX_T = 12  # [slots] the exact marginal enumerates 2^T type counts up to this size
+EXACT_MAX_UNIMPLICATED = 4096  # [types] the exact marginal sums over this many widths at most
 
 
 @dataclass(frozen=True)
@@ -88,7 +88,7 @@ class RuleScore:
     M: int
     leaves: int
     log_c_mean_width: float  # eq:rsdc-softmarg
-    log_c_exact: float | None  # eq:rsdc-expectation, complete observations in small languages
+    log_c_exact: float | None  # eq:rsdc-expectation over the width (None when too many widths)
     pairs: dict[tuple[str, ...], float] = field(default_factory=dict)  # p per observation
 
 
@@ -156,7 +156,7 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     return RuleScore(model.rule_id, tuple(subjects), activation,
                      _generalization(part, pa[:, 0], rho, log2_sizes), dials, M,
                      len(part.leaves), _log_c_mean_width(part, soft, log2_sizes, dials, prior, M),
-                     _log_c_exact(part, uniq, mult, lang.T, prior) if exact else None,
+                     _log_c_exact(part, soft, log2_sizes, prior, M) if exact else None,
                      dict(zip(keys, p_obs.tolist())))
 
 
@@ -208,12 +208,26 @@ def _log_c_mean_width(part: Partition, soft: np.ndarray, log2_sizes: np.ndarray,
     return float(gammaln(prior.lam) - gammaln(prior.lam + M) + np.sum(terms))
 
 
-def _log_c_exact(part: Partition, cubes: Sequence[Cube], mult: np.ndarray, T: int,
-                 prior: Prior) -> float | None:
-    """eq:rsdc-expectation when every observation is complete (|B_t| = 1) and T is small."""
-    if T > EXACT_MAX_T or any(len(c) != T for c in cubes):
+def _log_c_exact(part: Partition, soft: np.ndarray, log2_sizes: np.ndarray, prior: Prior,
+                 M: int) -> float | None:
+    """eq:rsdc-expectation with the soft counts: the support holds every implicated type
+    (r of them) and J ~ Binomial(|U|, rho0) of the |U| = K - r others, and c(e) =
+    rho0^r E_J[L_{r+J}], summed exactly over J when |U| <= EXACT_MAX_UNIMPLICATED (with any
+    observation that carries no literal every type is implicated, J = 0, and it is one term).
+    For complete observations this is the paper's exact Poisson-binomial sum (exact.py)."""
+    if M == 0:
+        return 0.0
+    sizes = np.exp2(log2_sizes)
+    per_type = soft / sizes
+    seen = per_type > 0
+    r = float(np.sum(sizes[seen]))
+    unimplicated = float(np.sum(sizes[~seen]))
+    if unimplicated > EXACT_MAX_UNIMPLICATED:
         return None
-    counts = np.zeros(2 ** T)
-    for c, m in zip(cubes, mult):
-        counts[sum(1 << s for s, v in c if v)] += m
-    return float(log_marginal_exact(counts, prior.rho0, prior.lam))
+    J = np.arange(int(unimplicated) + 1, dtype=float)
+    lam_w = prior.lam / (r + J)  # one lambda / w per support width
+    logL = (gammaln(prior.lam) - gammaln(prior.lam + M)
+            + np.sum(sizes[seen][None, :] * (gammaln(per_type[seen][None, :] + lam_w[:, None])
+                                             - gammaln(lam_w[:, None])), axis=1))
+    log_pb = binom.logpmf(J, int(unimplicated), prior.rho0)
+    return float(r * np.log(prior.rho0) + logsumexp(log_pb + logL))
