@@ -90,17 +90,29 @@ def evidence_values(atoms: Sequence[Lit], vocab: Vocabulary
     """Reported truth values, with the sort predicates an entity's sort rules out (a pedestrian
     is not a vehicle: the vocabulary's `disjoint` declarations) reported false."""
     values: dict[tuple[str, tuple[str, ...]], bool] = {}
-    by_pred = {vocab.sort_predicate(s): s for s in vocab.sorts}
+    implied = _ruled_out(vocab)
     for a in atoms:
         if a.kind is Kind.DERIVED:
             continue
         values[(a.pred, a.args)] = a.kind is Kind.OBSERVABLE
-        sort = by_pred.get(a.pred)
-        if sort is not None and a.kind is Kind.OBSERVABLE:
-            for other, pred in ((s, vocab.sort_predicate(s)) for s in vocab.sorts):
-                if not vocab.compatible(sort, other):
-                    values.setdefault((pred, a.args), False)
+        if a.kind is Kind.OBSERVABLE:
+            for pred in implied.get(a.pred, ()):
+                values.setdefault((pred, a.args), False)
     return values
+
+
+_RULED_OUT: dict[int, tuple[Vocabulary, dict[str, tuple[str, ...]]]] = {}
+
+
+def _ruled_out(vocab: Vocabulary) -> dict[str, tuple[str, ...]]:
+    """sort predicate -> the sort predicates of the sorts disjoint with it (made once)."""
+    found = _RULED_OUT.get(id(vocab))
+    if found is None or found[0] is not vocab:
+        table = {vocab.sort_predicate(s): tuple(vocab.sort_predicate(o) for o in vocab.sorts
+                                                if not vocab.compatible(s, o))
+                 for s in vocab.sorts}
+        found = _RULED_OUT[id(vocab)] = (vocab, table)
+    return found[1]
 
 
 def entities_of(atoms: Sequence[Lit]) -> tuple[str, ...]:
@@ -200,13 +212,18 @@ class Scorer:
             return float(np.sum(w * np.maximum(0.0, self.targets[rule_id] - c)))
         return float(np.sum(w * np.abs(c - self.targets[rule_id])))
 
-    def affected(self, atoms: Sequence[Lit], before: Sequence[Lit] = ()) -> list[int]:
-        """The rules in play whose language holds a predicate whose values the atoms change
-        (a sort fact also reports the disjoint sorts false)."""
+    def affected(self, atoms: Sequence[Lit], before: Sequence[Lit] = (),
+                 premises_only: bool = False) -> list[int]:
+        """The rules in play whose language (or, with `premises_only`, whose premises) hold a
+        predicate whose values the atoms change (a sort fact also reports the disjoint sorts
+        false)."""
         old = evidence_values(before, self.vocab)
         new = evidence_values(list(before) + list(atoms), self.vocab)
         preds = {k[0] for k, v in new.items() if old.get(k) != v}
-        return sorted({i for p in preds for i in self.by_pred.get(p, ())})
+        found = {i for p in preds for i in self.by_pred.get(p, ())}
+        if premises_only:
+            found = {i for i in found if preds & self.models[i].body_predicates}
+        return sorted(found)
 
 
 def _entity_sorts(knowledge: Sequence[Lit], vocab: Vocabulary) -> dict[str, str]:
@@ -360,7 +377,10 @@ def _gain(scorer: Scorer, unit: Unit, chosen: list[Lit], have: set[Lit],
     new = [a for a in unit.atoms if a not in have]
     if not new:
         return float("-inf")
-    affected = scorer.affected(new, chosen)
+    # [choice] under shortfall, what a unit does through a rule's exceptions alone can only
+    # lower that rule's activations, which shortfall never rewards: such rules are left out of
+    # the gain (not out of the losses kept after a step), a third of the rules to re-score
+    affected = scorer.affected(new, chosen, scorer.options.objective == "shortfall")
     if not affected:
         return 0.0
     after = scorer.beliefs(chosen + new, affected)
