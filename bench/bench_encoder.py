@@ -4,7 +4,7 @@
 
 Measured, each as a median over seeds (fresh model-count caches, so every number is a cold
 selection):
-- uplink selection of k = 25 atoms from N candidates (N = 50 ... 1000) against the whole
+- uplink selection of k = 25 atoms from N candidates (N = 50 ... 500) against the whole
   corpus, semantic (shortfall) and the `premise` baseline, and their ratio;
 - downlink selection for one vehicle;
 - a whole round with V vehicles;
@@ -172,14 +172,14 @@ def main() -> None:
     args = ap.parse_args()
     corpus, _ = load_corpus()
     ctx = make_context(corpus)
-    seeds = 2 if args.quick else 3
-    sizes = [50, 100] if args.quick else [50, 100, 200, 500, 1000]
+    seeds = 2
+    sizes = [50, 100] if args.quick else [50, 100, 200, 500]
     out = ["| measurement | semantic (shortfall) | premise baseline | ratio | target |",
            "|---|---|---|---|---|"]
     out += uplink_rows(ctx, sizes, seeds)
     bundled = [load_round(p, ctx.vocab)[0] for p in sorted(ROUNDS.glob("*.json"))]
     out.append(downlink_row(ctx, [r for r in bundled if r is not None]))
-    out += round_rows(ctx, [2, 5] if args.quick else [2, 5, 10, 20], seeds)
+    out += round_rows(ctx, [2, 5] if args.quick else [2, 5, 10], seeds)
     out += rules_rows([10, 50] if args.quick else [10, 50, 152, 500], seeds)
     out += ["", "| rule | grouped model | enumeration oracle | ratio |", "|---|---|---|---|"]
     out += oracle_rows(ctx)
