@@ -266,14 +266,17 @@ def _vehicle_report(ctx: Context, v: str, knowledge: dict[str, list[Lit]],
 
 def _needs(duty: Lit, v: str, knowledge: dict[str, list[Lit]], uplinks: dict[str, enc.Selection],
            rsu: Closure, full: Closure) -> tuple[Need, ...]:
-    """Which dropped atoms would have given the vehicle the duty."""
+    """Which dropped atoms would have given the vehicle the duty: the duty itself on the
+    downlink when the roadside unit derived it; else each leaf of its derivation that no
+    vehicle sent (the roadside unit derives from what it receives; downlinks carry duties, not
+    facts, so a leaf the vehicle holds itself counts too when the rest is elsewhere)."""
     if duty in rsu:
         return (Need(atom_text(duty), "downlink", "rsu"),)
-    own = set(knowledge[v])
     out = []
-    for leaf in sorted(leaves(full, duty) - own, key=sort_key):
+    sent = {a for sel in uplinks.values() for a in sel.atoms}
+    for leaf in sorted(leaves(full, duty) - sent, key=sort_key):
         holders = [u for u in knowledge if leaf in set(knowledge[u])]
-        unsent = [u for u in holders if leaf not in set(uplinks[u].atoms)]
-        if unsent:  # (a leaf no vehicle holds is the roadside unit's own fact: not dropped)
-            out.append(Need(atom_text(leaf), "uplink", unsent[0]))
+        if holders:  # (a leaf no vehicle holds is the roadside unit's own fact: not dropped)
+            first = v if v in holders else holders[0]
+            out.append(Need(atom_text(leaf), "uplink", first))
     return tuple(out)
