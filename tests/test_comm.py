@@ -286,3 +286,14 @@ def test_exact_marginal_equals_the_paper_sum_on_complete_observations(ctx) -> No
         counts[sum(1 << i for i, (p, _) in enumerate(m.language.slots) if values[(p, (e,))])] += 1
     assert s.log_c_exact == pytest.approx(log_marginal_exact(counts, 0.5, 2.0), rel=1e-9)
     assert s.log_c_mean_width != pytest.approx(s.log_c_exact, rel=1e-6)
+
+
+def test_bench_rounds_runs(tmp_path: Path) -> None:
+    """The selection table's script runs (its numbers are measured there, not asserted)."""
+    out = tmp_path / "table.md"
+    done = subprocess.run([sys.executable, str(ROOT / "bench" / "bench_rounds.py"), "--only",
+                           "full", "--only", "none", "--out", str(out)],
+                          capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    rows = [line for line in out.read_text().splitlines() if line.startswith("| full")]
+    assert rows and "| 100.0% | 100.0% | 0 | 0 |" in rows[0]
