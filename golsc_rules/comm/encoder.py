@@ -50,6 +50,9 @@ class Options:
     family: str = "activation"
     prior: Prior = field(default_factory=Prior)
     bundles: bool = True
+    # [choice] weight of a duty the sender proves about itself: it holds that duty already
+    # (the paper: rules whose premises one view supports are evaluated locally)
+    local_weight: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -129,7 +132,8 @@ class Scorer:
     def __init__(self, models: Sequence[RuleModel], vocab: Vocabulary, knowledge: Sequence[Lit],
                  proved: Mapping[str, set[str]], options: Options,
                  cache: WmcCache | None = None,
-                 prove: Callable[[Sequence[Lit]], Mapping[str, set[str]]] | None = None) -> None:
+                 prove: Callable[[Sequence[Lit]], Mapping[str, set[str]]] | None = None,
+                 sender: str | None = None) -> None:
         self.prove = prove
         self.vocab, self.options = vocab, options
         self.cache = cache or WmcCache()
@@ -156,6 +160,11 @@ class Scorer:
             [1.0 if s in proved.get(m.rule_id, set()) else b
              for s, b in zip(self.subjects[m.rule_id], own[m.rule_id])])
             for m in self.models}
+        if sender is not None and options.local_weight != 1.0:
+            for m in self.models:
+                for i, e in enumerate(self.subjects[m.rule_id]):
+                    if e == sender and e in proved.get(m.rule_id, set()):
+                        self.weights[m.rule_id][i] *= options.local_weight
         if options.objective == "shortfall":  # only what the sender believes more than a prior
             empty = self.beliefs([])
             self.models = tuple(m for m in self.models

@@ -124,14 +124,15 @@ def _ground(atom: Lit) -> GroundLiteral:
 
 
 def select_uplink(ctx: Context, knowledge: Sequence[Lit], strategy: str, k: int | None,
-                  seed: str, code: Code, options: enc.Options) -> enc.Selection:
+                  seed: str, code: Code, options: enc.Options, sender: str | None = None
+                  ) -> enc.Selection:
     """A vehicle's uplink message under a strategy."""
     cands = sorted(dict.fromkeys(knowledge), key=sort_key)
     plain = _baseline(ctx, cands, strategy, k, seed, code)
     if plain is not None or k is None:
         return plain or enc.Selection((), 0)
     scorer = enc.Scorer(ctx.models, ctx.vocab, cands, proved_by(ctx, knowledge), options,
-                        ctx.cache, lambda atoms: proved_by(ctx, atoms))
+                        ctx.cache, lambda atoms: proved_by(ctx, atoms), sender)
     units = enc.bundles(ctx.engine.program, cands, ctx.sort_preds) if options.bundles else ()
     return enc.greedy(scorer, cands, units, k, code)
 
@@ -214,8 +215,8 @@ def run_round(ctx: Context, rnd: Round, strategy: str, k: int | None, seed: int 
     for d in _duties(full):
         relevant_ul |= leaves(full, d)
     knowledge = {v: [as_lit(f) for f in rnd.view(v)] for v in rnd.vehicles}
-    uplinks = {v: select_uplink(ctx, knowledge[v], strategy, k, f"{seed}:{v}:up", code, options)
-               for v in rnd.vehicles}
+    uplinks = {v: select_uplink(ctx, knowledge[v], strategy, k, f"{seed}:{v}:up", code, options,
+                                v) for v in rnd.vehicles}
     sources: list[tuple[str, Sequence[GroundLiteral]]] = [
         (v, [_ground(a) for a in uplinks[v].atoms]) for v in rnd.vehicles]
     if rnd.rsu:

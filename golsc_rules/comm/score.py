@@ -55,7 +55,7 @@ def score_vehicle(ctx: Context, rnd: Round, vehicle: str, k: int, options: enc.O
     vocab = ctx.vocab
     knowledge = sorted(dict.fromkeys(as_lit(f) for f in rnd.view(vehicle)), key=sort_key)
     scorer = enc.Scorer(ctx.models, vocab, knowledge, proved_by(ctx, knowledge), options,
-                        ctx.cache, lambda atoms: proved_by(ctx, atoms))
+                        ctx.cache, lambda atoms: proved_by(ctx, atoms), vehicle)
     ev0 = Evidence(scorer.entities, {})
     ev = Evidence(scorer.entities, enc.evidence_values(knowledge, vocab))
     hyps = []
@@ -73,7 +73,7 @@ def score_vehicle(ctx: Context, rnd: Round, vehicle: str, k: int, options: enc.O
     loss = {r: scorer.rule_loss(r, c) for r, c in scorer.beliefs([]).items()}
     gains = [(atom_text(a), enc._gain(scorer, enc.Unit((a,)), [], set(), loss, code))
              for a in knowledge]
-    sel = select_uplink(ctx, knowledge, "semantic", k, "", code, options)
+    sel = select_uplink(ctx, knowledge, "semantic", k, "", code, options, vehicle)
     full = ctx.engine.closure(list(fuse(ctx.engine, rnd.sources()).facts))
     relevant = set()
     for d in full.atoms():
