@@ -1,6 +1,6 @@
 """Speed of the semantic encoder and of the round, against the cheapest baselines in one run.
 
-    python bench/bench_encoder.py [--quick] [--out docs/encoder-benchmarks.md]
+    python bench/bench_encoder.py [--quick] [--skip-uplink] [--out FILE]
 
 Measured, each as a median over seeds (fresh model-count caches, so every number is a cold
 selection):
@@ -169,6 +169,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="small sizes only")
     ap.add_argument("--out", type=Path)
+    ap.add_argument("--skip-uplink", action="store_true", help="leave out the uplink curve")
     args = ap.parse_args()
     corpus, _ = load_corpus()
     ctx = make_context(corpus)
@@ -176,7 +177,8 @@ def main() -> None:
     sizes = [50, 100] if args.quick else [50, 100, 200, 500]
     out = ["| measurement | semantic (shortfall) | premise baseline | ratio | target |",
            "|---|---|---|---|---|"]
-    out += uplink_rows(ctx, sizes, seeds)
+    if not args.skip_uplink:
+        out += uplink_rows(ctx, sizes, seeds)
     bundled = [load_round(p, ctx.vocab)[0] for p in sorted(ROUNDS.glob("*.json"))]
     out.append(downlink_row(ctx, [r for r in bundled if r is not None]))
     out += round_rows(ctx, [2, 5] if args.quick else [2, 5, 10], seeds)
