@@ -297,3 +297,22 @@ def test_bench_rounds_runs(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     rows = [line for line in out.read_text().splitlines() if line.startswith("| full")]
     assert rows and "| 100.0% | 100.0% | 0 | 0 |" in rows[0]
+
+
+def test_mean_field_fallback_when_patterns_explode(ctx) -> None:  # type: ignore[no-untyped-def]
+    """Past the leaf cap the model falls back to first order in 1/|B_t|; on evidence where the
+    exact model runs, the two agree closely when the cubes are large."""
+    m = _model(ctx, "RW-008")
+    rng = np.random.default_rng(5)
+    ents = tuple(f"e{i}" for i in range(5))
+    values = {}
+    for pred, pos in m.language.slots[:12]:
+        for args in itertools.permutations(ents, len(pos)):
+            if rng.random() < 0.3:
+                values[(pred, args)] = bool(rng.random() < 0.5)
+    ev = Evidence(ents, values)
+    exact = score_rule(m, ev, Prior(), ents)
+    approx = score_rule(m, ev, Prior(), ents, max_leaves=1)
+    assert approx.approximate and not exact.approximate
+    assert np.all((approx.activation >= 0) & (approx.activation <= 1))
+    assert np.allclose(approx.activation, exact.activation, atol=1e-3)

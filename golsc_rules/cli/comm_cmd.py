@@ -138,12 +138,17 @@ def score_json(rep: Any) -> dict:
                             "prior": h.prior, "posterior": h.posterior,
                             "entropy_prior": h.prior * (1 - h.prior),
                             "entropy_posterior": h.posterior * (1 - h.posterior),
-                            "log_c_evidence": {"mean_width": h.log_c_mean_width,
-                                               "exact": h.log_c_exact}}
+                            "log_c_evidence": {"mean_width": _finite(h.log_c_mean_width),
+                                               "exact": _finite(h.log_c_exact)}}
                            for h in rep.hypotheses],
             "gains": [{"atom": a, "gain_per_bit": g} for a, g in rep.gains],
             "message": list(rep.message), "bits": rep.bits, "gamma_s": rep.gamma_s,
             "ul_sr": rep.ul_sr}
+
+
+def _finite(x: float | None) -> float | None:
+    """JSON has no NaN: a value not computed (the mean-field fallback) is null."""
+    return None if x is None or x != x else x
 
 
 def round_(round_file: Annotated[Path, typer.Argument(help="A round file (JSON).")],

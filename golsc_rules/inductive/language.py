@@ -148,13 +148,22 @@ def distinct(cubes: Sequence[Cube]) -> tuple[tuple[Cube, ...], np.ndarray, np.nd
     return tuple(order), mult, which
 
 
-def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray) -> Partition:
+MAX_LEAVES = 20_000  # the partition gives up past this many leaves (see `TooManyLeaves`)
+
+
+class TooManyLeaves(Exception):
+    """The membership patterns of the cubes do not fit in `MAX_LEAVES` leaves: many
+    overlapping cubes can split the types into exponentially many patterns."""
+
+
+def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray,
+              max_leaves: int = MAX_LEAVES) -> Partition:
     """Split the types by membership in `cubes` (a decision tree on the slots they fix).
 
     A node is a partial assignment with the cubes it has not yet decided; a leaf decides
     every cube. Branching takes the lowest unassigned slot of the first undecided cube, so the
     leaves come out in one fixed order. Cubes and assignments are bit masks (fixed slots,
-    their values) for speed.
+    their values) for speed. Raises `TooManyLeaves` past `max_leaves`.
     """
     cube_masks = [masks(c) for c in cubes]
     leaves: list[tuple[int, int]] = []
@@ -176,6 +185,8 @@ def partition(T: int, cubes: Sequence[Cube], mult: np.ndarray) -> Partition:
         if not still:
             leaves.append((fixed, vals))
             inside.append(ins_l)
+            if len(leaves) > max_leaves:
+                raise TooManyLeaves(f"more than {max_leaves} membership patterns")
             continue
         open_ = cube_masks[still[0]][0] & ~fixed
         bit = open_ & -open_

@@ -27,16 +27,19 @@ from scipy.stats import binom
 from golsc_rules.inductive.hypotheses import RuleModel
 from golsc_rules.inductive.language import (
     Cube,
+    MAX_LEAVES,
     Partition,
     Term,
+    TooManyLeaves,
     cube_mass,
     cube_of,
     distinct,
+    masks,
     observation_cubes,
     partition,
     wmc,
 )
-from golsc_rules.inductive.support import Dials, solve_dials
+from golsc_rules.inductive.support import Dials, posterior_dial_unobserved, q_M, solve_dials
 
 Values = Mapping[tuple[str, tuple[str, ...]], bool]
 
@@ -90,6 +93,7 @@ class RuleScore:
     log_c_mean_width: float  # eq:rsdc-softmarg
     log_c_exact: float | None  # eq:rsdc-expectation over the width (None when too many widths)
     pairs: dict[tuple[str, ...], float] = field(default_factory=dict)  # p per observation
+    approximate: bool = False  # the mean-field fallback (`_mean_field`) was used
 
 
 class WmcCache:
@@ -116,15 +120,19 @@ class WmcCache:
 
 
 def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Sequence[str],
-               cache: WmcCache | None = None, exact: bool = False) -> RuleScore:
+               cache: WmcCache | None = None, exact: bool = False,
+               max_leaves: int = MAX_LEAVES) -> RuleScore:
     """The posterior of the rule's hypotheses (one per subject) given the evidence."""
     cache = cache or WmcCache()
     lang = model.language
     entities = tuple(dict.fromkeys((*evidence.entities, *subjects)))
     keys, cubes = observation_cubes(lang, entities, evidence.values)
     uniq, mult, which = distinct(cubes)
-    part = partition(lang.T, uniq, mult)
     M = len(keys)
+    try:
+        part = partition(lang.T, uniq, mult, max_leaves)
+    except TooManyLeaves:
+        return _mean_field(model, prior, subjects, keys, uniq, mult, which, cache)
     log2_sizes = part.log2_sizes
     fixed = np.array([len(c) for c in uniq], dtype=float)
     # log(1 - 1/|B_c|) for each distinct cube, |B_c| = 2^(T - fixed)
@@ -158,6 +166,35 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
                      len(part.leaves), _log_c_mean_width(part, soft, log2_sizes, dials, prior, M),
                      _log_c_exact(part, soft, log2_sizes, prior, M) if exact else None,
                      dict(zip(keys, p_obs.tolist())))
+
+
+def _mean_field(model: RuleModel, prior: Prior, subjects: Sequence[str],
+                keys: Sequence[tuple[str, ...]], cubes: Sequence[Cube], mult: np.ndarray,
+                which: np.ndarray, cache: WmcCache) -> RuleScore:
+    """The fallback when the membership patterns do not fit in `MAX_LEAVES` leaves: to first
+    order in 1/|B_t| the dials and soft counts are uniform inside each observation cube, so
+    the probability that a pair satisfies the antecedent is its weighted model count given the
+    pair's cube (eq:rsdc-equalsplit with equal dials), and the mean width is
+    w_bar = rho_unobs K + (1 - rho_unobs) M (each observation implicates one type's worth).
+    Flagged `approximate`; the marginal of the evidence is not computed (NaN)."""
+    rates = prior.slot_rates(model)
+    p_cube = np.array([cache.get(model, prior, masks(c), rates)[1] for c in cubes])
+    p_obs = np.clip(p_cube[which], 0.0, 1.0) if len(which) else np.zeros(0)
+    K = 2.0 ** model.language.T
+    M = len(keys)
+    w_bar, rho_u, q = prior.rho0 * K, prior.rho0, 1.0
+    for _ in range(100):  # w = rho_u(w) K + (1 - rho_u(w)) M, to a fixed point
+        q = float(q_M(prior.lam, min(prior.lam / w_bar, prior.lam), M)) if M else 1.0
+        rho_u = float(posterior_dial_unobserved(prior.rho0, q))
+        new = max(rho_u * K + (1.0 - rho_u) * M, 1.0)
+        if abs(new - w_bar) <= 1e-12 * w_bar:
+            break
+        w_bar = new
+    dials = Dials(w_bar, prior.lam / w_bar, q, rho_u, np.array([rho_u]), 0, w_bar <= 1.0)
+    # c(generalization) is 0 to machine precision in a language large enough to need this
+    return RuleScore(model.rule_id, tuple(subjects), _activation(keys, p_obs, subjects), 0.0,
+                     dials, M, 0, float("nan"), None, dict(zip(keys, p_obs.tolist())),
+                     approximate=True)
 
 
 def singular_probability(model: RuleModel, evidence: Evidence, prior: Prior,
