@@ -71,8 +71,8 @@ def uplink_rows(ctx: Context, sizes: list[int], seeds: int) -> list[str]:
     for n in sizes:
         sem, pre, got = [], [], []
         for seed in range(seeds):
-            rnd = _round(ctx, seed, 1, max(6, n // 12), 2 * n)
-            know = sorted({as_lit(f) for f in rnd.view(rnd.vehicles[0])}, key=sort_key)[:n]
+            rnd = _round(ctx, seed, 1, max(6, n // 10), (3 * n) // 5)  # sort facts make the rest
+            know = sorted({as_lit(f) for f in rnd.view(rnd.vehicles[0])}, key=sort_key)
             got.append(len(know))
             code = code_for(ctx.vocab, len(rnd.entities))
             c = _fresh(ctx)
@@ -132,12 +132,12 @@ def rules_rows(counts: list[int], seeds: int) -> list[str]:
         times = []
         for seed in range(seeds):
             scene = workload_scene(vocab, random.Random(seed), 20)
-            know = sorted({as_lit(f) for f in scene.facts}, key=sort_key)[:100]
+            know = sorted({as_lit(f) for f in scene.facts}, key=sort_key)
             code = code_for(vocab, 20)
             t = time.perf_counter()
             select_uplink(_fresh(ctx), know, "semantic", K, "b", code, OPTIONS)
             times.append(time.perf_counter() - t)
-        rows.append(f"| uplink, 100 candidates, {n} generated rules | "
+        rows.append(f"| uplink, a 20-entity scene ({len(know)} candidates), {n} generated rules | "
                     f"{1000 * _median(times):.0f} ms | | | |")
         print(rows[-1], flush=True)
     return rows
