@@ -311,8 +311,10 @@ def test_mean_field_fallback_when_patterns_explode(ctx) -> None:  # type: ignore
             if rng.random() < 0.3:
                 values[(pred, args)] = bool(rng.random() < 0.5)
     ev = Evidence(ents, values)
-    exact = score_rule(m, ev, Prior(), ents)
+    exact = score_rule(m, ev, Prior(), ents, mean_field_free=10**6)  # the grouped model
     approx = score_rule(m, ev, Prior(), ents, max_leaves=1)
+    automatic = score_rule(m, ev, Prior(), ents)  # every cube leaves >= 12 slots free here
+    assert automatic.approximate and np.allclose(automatic.activation, approx.activation)
     assert approx.approximate and not exact.approximate
     assert np.all((approx.activation >= 0) & (approx.activation <= 1))
     assert np.allclose(approx.activation, exact.activation, atol=1e-3)

@@ -43,6 +43,9 @@ from golsc_rules.inductive.support import Dials, posterior_dial_unobserved, q_M,
 
 Values = Mapping[tuple[str, tuple[str, ...]], bool]
 
+#: [slots] when every observation cube leaves at least this many slots free (1/|B_t| <= 2^-12),
+#: the first-order (mean-field) model is used: it agrees with the grouped one to about 1e-3
+MEAN_FIELD_FREE = 12
 EXACT_MAX_UNIMPLICATED = 4096  # [types] the exact marginal sums over this many widths at most
 
 
@@ -121,7 +124,8 @@ class WmcCache:
 
 def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Sequence[str],
                cache: WmcCache | None = None, exact: bool = False,
-               max_leaves: int = MAX_LEAVES) -> RuleScore:
+               max_leaves: int = MAX_LEAVES, mean_field_free: int = MEAN_FIELD_FREE
+               ) -> RuleScore:
     """The posterior of the rule's hypotheses (one per subject) given the evidence."""
     cache = cache or WmcCache()
     lang = model.language
@@ -129,6 +133,8 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     keys, cubes = observation_cubes(lang, entities, evidence.values)
     uniq, mult, which = distinct(cubes)
     M = len(keys)
+    if uniq and min(lang.T - len(c) for c in uniq) >= mean_field_free and not exact:
+        return _mean_field(model, prior, subjects, keys, uniq, mult, which, cache)
     try:
         part = partition(lang.T, uniq, mult, max_leaves)
     except TooManyLeaves:
