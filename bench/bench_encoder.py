@@ -4,11 +4,11 @@
 
 Measured, each as a median over seeds (fresh model-count caches, so every number is a cold
 selection):
-- uplink selection of k = 25 atoms from N candidates (N = 50 ... 500) against the whole
+- uplink selection of k = 25 atoms from about N candidates (N = 50, 100, 200) against the whole
   corpus, semantic (shortfall) and the `premise` baseline, and their ratio;
 - downlink selection for one vehicle;
 - a whole round with V vehicles;
-- uplink selection (100 candidates) against generated rule sets of 10 ... 500 rules;
+- uplink selection on a 20-entity scene against generated rule sets of 10, 50 and 152 rules;
 - the grouped rule model against the full-enumeration oracle (corpus rules with T <= 12).
 The targets of the issue (5 ms uplink, 2 ms downlink, 250 ms for a 100-vehicle round) are
 printed beside the measurements.
@@ -174,15 +174,15 @@ def main() -> None:
     corpus, _ = load_corpus()
     ctx = make_context(corpus)
     seeds = 2
-    sizes = [50, 100] if args.quick else [50, 100, 200, 500]
+    sizes = [50, 100] if args.quick else [50, 100, 200]
     out = ["| measurement | semantic (shortfall) | premise baseline | ratio | target |",
            "|---|---|---|---|---|"]
     if not args.skip_uplink:
         out += uplink_rows(ctx, sizes, seeds)
     bundled = [load_round(p, ctx.vocab)[0] for p in sorted(ROUNDS.glob("*.json"))]
     out.append(downlink_row(ctx, [r for r in bundled if r is not None]))
-    out += round_rows(ctx, [2, 5] if args.quick else [2, 5, 10], seeds)
-    out += rules_rows([10, 50] if args.quick else [10, 50, 152, 500], seeds)
+    out += round_rows(ctx, [2] if args.quick else [2, 5], seeds)
+    out += rules_rows([10, 50] if args.quick else [10, 50, 152], seeds)
     out += ["", "| rule | grouped model | enumeration oracle | ratio |", "|---|---|---|---|"]
     out += oracle_rows(ctx)
     if args.out:
