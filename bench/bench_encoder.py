@@ -46,6 +46,7 @@ from golsc_rules.ir.rounds import Round, load_round, parse_round
 from golsc_rules.syntax.source import decode_source
 
 K = 25  # [atoms] the budget
+DOWN_K = 2  # [atoms] a downlink budget below the candidates, so that there is a choice
 ROUNDS = Path(__file__).resolve().parent.parent / "corpus" / "rounds"
 OPTIONS = Options("shortfall")
 
@@ -100,9 +101,9 @@ def downlink_row(ctx: Context, rounds: list[Round]) -> str:
             sizes.append(sum(1 for a in rsu.atoms() if v in a.args))
             c = _fresh(ctx)
             t = time.perf_counter()
-            select_downlink(c, rsu, v, up, "semantic", K, "b", code, OPTIONS)
+            select_downlink(c, rsu, v, up, "semantic", DOWN_K, "b", code, OPTIONS)
             times.append(time.perf_counter() - t)
-    row = (f"| downlink, one vehicle ({int(_median(sizes))} candidate duties) | "
+    row = (f"| downlink, one vehicle, k = {DOWN_K} of {int(_median(sizes))} candidate duties | "
            f"{1000 * _median(times):.1f} ms | | | 2 ms |")
     print(row, flush=True)
     return row
