@@ -318,3 +318,20 @@ def test_mean_field_fallback_when_patterns_explode(ctx) -> None:  # type: ignore
     assert approx.approximate and not exact.approximate
     assert np.all((approx.activation >= 0) & (approx.activation <= 1))
     assert np.allclose(approx.activation, exact.activation, atol=1e-3)
+
+
+def test_bundled_priors_say_where_they_came_from() -> None:
+    """corpus/vocab/priors.json was made from the bundled rounds as they are now (regenerate it
+    with `golsc-rules calibrate corpus/rounds/*.json -o corpus/vocab/priors.json`)."""
+    import hashlib
+
+    from golsc_rules.comm.calibrate import load_priors
+
+    path = ROOT / "corpus" / "vocab" / "priors.json"
+    data = json.loads(path.read_text())
+    assert sorted(s["path"] for s in data["source"]) == sorted(
+        p.relative_to(ROOT).as_posix() for p in ROUNDS)
+    for s in data["source"]:
+        assert hashlib.sha256((ROOT / s["path"]).read_bytes()).hexdigest() == s["sha256"]
+    prior = load_priors(path)
+    assert prior.name == "calibrated" and all(0 < r < 1 for r in prior.rates.values())
