@@ -73,8 +73,8 @@ def main() -> None:
         rounds = [load_round(p, corpus.vocabulary)[0]
                   for p in sorted((ROOT / "corpus" / "rounds").glob("*.json"))]
     calibrated = load_priors(ROOT / "corpus" / "vocab" / "priors.json")
-    lines = [f"| strategy | uplink SR | downlink SR | duties missed | stop/yield missed | "
-             f"bits | median s/round |", "|---|---|---|---|---|---|---|"]
+    lines = ["| strategy | uplink SR | downlink SR | duties missed | stop/yield missed | "
+             "bits | median s/round |", "|---|---|---|---|---|---|---|"]
     for label, strategy, opts in configs(calibrated):
         if args.only and not any(t in label for t in args.only):
             continue

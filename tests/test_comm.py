@@ -15,7 +15,6 @@ from golsc_rules import inductive
 from golsc_rules.comm import encoder as enc
 from golsc_rules.comm.message import as_lit, code_for
 from golsc_rules.comm.round import make_context, run_round
-from golsc_rules.inductive.hypotheses import rule_models
 from golsc_rules.inductive.language import distinct, observation_cubes, partition
 from golsc_rules.inductive.model import Evidence, Prior, score_rule
 from golsc_rules.inductive.oracle import enumerated_activation

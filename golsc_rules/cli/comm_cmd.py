@@ -136,6 +136,9 @@ def score(round_file: Annotated[Path, typer.Argument(help="A round file (JSON)."
                f"{rep.gamma_s:+.6f}, uplink SR {_sr(rep.ul_sr)}):")
     for atom in rep.message:
         typer.echo(f"  {atom}")
+    if rep.unscored:
+        typer.echo(f"warning: the dials of {', '.join(rep.unscored)} did not converge; those "
+                   "rules were scored 0", err=True)
 
 
 def score_json(rep: Any) -> dict:
@@ -150,7 +153,7 @@ def score_json(rep: Any) -> dict:
                            for h in rep.hypotheses],
             "gains": [{"atom": a, "gain_per_bit": g} for a, g in rep.gains],
             "message": list(rep.message), "bits": rep.bits, "gamma_s": rep.gamma_s,
-            "ul_sr": rep.ul_sr}
+            "ul_sr": rep.ul_sr, "unscored": list(rep.unscored)}
 
 
 def _finite(x: float | None) -> float | None:

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from golsc_rules.comm.message import Code, atom_text, sort_key
-from golsc_rules.inductive.hypotheses import RuleModel, duty_weight, subject_entities
+from golsc_rules.inductive.hypotheses import RuleModel, subject_entities
 from golsc_rules.inductive.model import Evidence, Prior, RuleScore, WmcCache, score_rule
 from golsc_rules.inductive.support import DialsNotConverged
 from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary
@@ -85,6 +85,7 @@ class Selection:
     bits: int
     steps: tuple[Step, ...] = ()
     gamma_s: float | None = None  # H_s(phi) - H_s(phi | message), never clipped
+    unscored: tuple[str, ...] = ()  # rules whose dials did not converge (scored 0, not hidden)
 
 
 # ---- knowledge as evidence ---------------------------------------------------------------------
@@ -138,7 +139,7 @@ class Scorer:
         self.vocab, self.options = vocab, options
         self.cache = cache or WmcCache()
         self.entities = entities_of(knowledge)
-        sorts_preds = {vocab.sort_predicate(s) for s in vocab.sorts}
+        sorts_preds = sort_predicates(vocab)
         known = {a.pred for a in knowledge} - sorts_preds
         sorts = _entity_sorts(knowledge, vocab)
         self.models = tuple(m for m in models if (m.body_predicates - sorts_preds) & known)
@@ -151,10 +152,6 @@ class Scorer:
                                     if options.objective != "gamma-s"
                                     else np.ones(len(self.subjects[m.rule_id])))
                         for m in self.models}
-        self.by_pred: dict[str, list[int]] = {}
-        for i, m in enumerate(self.models):
-            for p in m.predicates:
-                self.by_pred.setdefault(p, []).append(i)
         own = self.beliefs(knowledge)
         self.targets = {m.rule_id: np.array(
             [1.0 if s in proved.get(m.rule_id, set()) else b
@@ -169,10 +166,10 @@ class Scorer:
             empty = self.beliefs([])
             self.models = tuple(m for m in self.models
                                 if np.any(self.targets[m.rule_id] > empty[m.rule_id] + 1e-9))
-            self.by_pred = {}
-            for i, m in enumerate(self.models):
-                for p in m.predicates:
-                    self.by_pred.setdefault(p, []).append(i)
+        self.by_pred: dict[str, list[int]] = {}  # predicate -> the rules in play that use it
+        for i, m in enumerate(self.models):
+            for p in m.predicates:
+                self.by_pred.setdefault(p, []).append(i)
 
     def beliefs(self, atoms: Sequence[Lit], only: Sequence[int] | None = None
                 ) -> dict[str, np.ndarray]:
@@ -369,7 +366,8 @@ def greedy(scorer: Scorer, candidates: Sequence[Lit], units: Sequence[Unit], k: 
     gamma = None
     if scorer.options.objective == "gamma-s":
         gamma = base_h - final
-    return Selection(tuple(chosen), code.length(chosen), tuple(steps), gamma)
+    return Selection(tuple(chosen), code.length(chosen), tuple(steps), gamma,
+                     tuple(sorted(scorer.unscored)))
 
 
 def _bound(touches: frozenset[str], unit: Unit, have: set[Lit], loss: Mapping[str, float],

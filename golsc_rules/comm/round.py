@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 from golsc_rules.closure.engine import GIVEN, Closure, Engine, compile_program
 from golsc_rules.comm import encoder as enc
-from golsc_rules.comm.fusion import fuse
+from golsc_rules.comm.fusion import Fusion, Resolution, fuse
 from golsc_rules.comm.message import Code, as_lit, atom_text, code_for, sort_key
 from golsc_rules.inductive.hypotheses import RuleModel, duty_weight, rule_models
 from golsc_rules.inductive.model import Evidence, WmcCache, score_rule
@@ -99,10 +99,6 @@ class RoundReport:
     disagreements: tuple[str, ...]
 
 
-def _duties(closure: Closure) -> tuple[Lit, ...]:
-    return closure.atoms()
-
-
 def leaves(closure: Closure, atom: Lit, seen: set[Lit] | None = None) -> set[Lit]:
     """The observable facts at the leaves of an atom's derivation (through derived premises)."""
     seen = seen if seen is not None else set()
@@ -119,20 +115,43 @@ def leaves(closure: Closure, atom: Lit, seen: set[Lit] | None = None) -> set[Lit
     return out
 
 
+def full_information(ctx: Context, rnd: Round) -> tuple[Fusion, Closure, set[Lit]]:
+    """The fused views, their closure, and the uplink-relevant atoms: the observable leaves of
+    the derivations of every duty the closure holds."""
+    fusion = fuse(ctx.engine, rnd.sources())
+    full = ctx.engine.closure(list(fusion.facts))
+    relevant: set[Lit] = set()
+    for d in full.atoms():
+        relevant |= leaves(full, d)
+    return fusion, full, relevant
+
+
+def selection_rate(relevant: Sequence[Lit], chosen: set[Lit]) -> float | None:
+    """SR: the share of the relevant atoms that were chosen; None when none is relevant."""
+    return sum(1 for a in relevant if a in chosen) / len(relevant) if relevant else None
+
+
 def _ground(atom: Lit) -> GroundLiteral:
     return GroundLiteral(Atom(atom.pred, atom.args), atom.kind is Kind.REPORTED_FALSE)
 
 
+def uplink_scorer(ctx: Context, knowledge: Sequence[Lit], options: enc.Options,
+                  sender: str | None = None) -> enc.Scorer:
+    """The hypotheses of a sender's view, with deduction on the messages (`proved_by`)."""
+    cands = sorted(dict.fromkeys(knowledge), key=sort_key)
+    return enc.Scorer(ctx.models, ctx.vocab, cands, proved_by(ctx, knowledge), options,
+                      ctx.cache, lambda atoms: proved_by(ctx, atoms), sender)
+
+
 def select_uplink(ctx: Context, knowledge: Sequence[Lit], strategy: str, k: int | None,
-                  seed: str, code: Code, options: enc.Options, sender: str | None = None
-                  ) -> enc.Selection:
-    """A vehicle's uplink message under a strategy."""
+                  seed: str, code: Code, options: enc.Options, sender: str | None = None,
+                  scorer: enc.Scorer | None = None) -> enc.Selection:
+    """A vehicle's uplink message under a strategy (`scorer`: one made for this view)."""
     cands = sorted(dict.fromkeys(knowledge), key=sort_key)
     plain = _baseline(ctx, cands, strategy, k, seed, code)
     if plain is not None or k is None:
         return plain or enc.Selection((), 0)
-    scorer = enc.Scorer(ctx.models, ctx.vocab, cands, proved_by(ctx, knowledge), options,
-                        ctx.cache, lambda atoms: proved_by(ctx, atoms), sender)
+    scorer = scorer or uplink_scorer(ctx, cands, options, sender)
     units = enc.bundles(ctx.engine.program, cands, ctx.sort_preds) if options.bundles else ()
     return enc.greedy(scorer, cands, units, k, code)
 
@@ -166,7 +185,7 @@ def select_downlink(ctx: Context, rsu: Closure, vehicle: str, uplink: Sequence[L
                     strategy: str, k: int | None, seed: str, code: Code, options: enc.Options
                     ) -> enc.Selection:
     """The roadside unit's message to one vehicle: duties of d_R that name it."""
-    cands = [a for a in _duties(rsu) if vehicle in a.args]
+    cands = [a for a in rsu.atoms() if vehicle in a.args]
     plain = _baseline(ctx, cands, strategy, k, seed, code)
     if plain is not None or k is None:
         return plain or enc.Selection((), 0)
@@ -209,11 +228,7 @@ def run_round(ctx: Context, rnd: Round, strategy: str, k: int | None, seed: int 
     if strategy not in enc.STRATEGIES:
         raise ValueError(f"unknown strategy {strategy!r}")
     code = code_for(ctx.vocab, len(rnd.entities))
-    full_fusion = fuse(ctx.engine, rnd.sources())
-    full = ctx.engine.closure(list(full_fusion.facts))
-    relevant_ul: set[Lit] = set()
-    for d in _duties(full):
-        relevant_ul |= leaves(full, d)
+    full_fusion, full, relevant_ul = full_information(ctx, rnd)
     knowledge = {v: [as_lit(f) for f in rnd.view(v)] for v in rnd.vehicles}
     uplinks = {v: select_uplink(ctx, knowledge[v], strategy, k, f"{seed}:{v}:up", code, options,
                                 v) for v in rnd.vehicles}
@@ -230,32 +245,27 @@ def run_round(ctx: Context, rnd: Round, strategy: str, k: int | None, seed: int 
         reports.append(_vehicle_report(ctx, v, knowledge, uplinks, down, rsu, full,
                                        relevant_ul))
     return RoundReport(rnd.path, strategy, k, seed, options, tuple(reports),
-                       tuple(atom_text(a) for a in _duties(full)),
-                       tuple(atom_text(a) for a in _duties(rsu)),
+                       tuple(atom_text(a) for a in full.atoms()),
+                       tuple(atom_text(a) for a in rsu.atoms()),
                        tuple(_disagreement_text(r) for r in full_fusion.disagreements))
 
 
-def _disagreement_text(res: object) -> str:
-    kept = getattr(res, "kept", None)
-    dropped = getattr(res, "dropped", ())
-    reason = getattr(res, "reason", "")
-    return f"kept {kept}, dropped {', '.join(map(str, dropped))}: {reason}"
+def _disagreement_text(res: Resolution) -> str:
+    return f"kept {res.kept}, dropped {', '.join(map(str, res.dropped))}: {res.reason}"
 
 
 def _vehicle_report(ctx: Context, v: str, knowledge: dict[str, list[Lit]],
                     uplinks: dict[str, enc.Selection], down: enc.Selection, rsu: Closure,
                     full: Closure, relevant_ul: set[Lit]) -> VehicleReport:
     local = ctx.engine.closure(knowledge[v] + list(down.atoms))
-    holds = [a for a in _duties(local) if a.args[:1] == (v,)]
-    full_v = [a for a in _duties(full) if a.args[:1] == (v,)]
+    holds = [a for a in local.atoms() if a.args[:1] == (v,)]
+    full_v = [a for a in full.atoms() if a.args[:1] == (v,)]
     held = set(holds)
     missing = [a for a in full_v if a not in held]
     rel_ul = [a for a in dict.fromkeys(knowledge[v]) if a in relevant_ul]
-    sent = set(uplinks[v].atoms)
-    ul_sr = sum(1 for a in rel_ul if a in sent) / len(rel_ul) if rel_ul else None
+    ul_sr = selection_rate(rel_ul, set(uplinks[v].atoms))
     rel_dl = [a for a in full_v if a in rsu]
-    got = set(down.atoms)
-    dl_sr = sum(1 for a in rel_dl if a in got) / len(rel_dl) if rel_dl else None
+    dl_sr = selection_rate(rel_dl, set(down.atoms))
     needs = tuple((atom_text(m), _needs(m, v, knowledge, uplinks, rsu, full))
                   for m in missing)
     return VehicleReport(v, tuple(atom_text(a) for a in uplinks[v].atoms),

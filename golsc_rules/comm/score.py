@@ -14,9 +14,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from golsc_rules.comm import encoder as enc
-from golsc_rules.comm.fusion import fuse
 from golsc_rules.comm.message import as_lit, atom_text, code_for, sort_key
-from golsc_rules.comm.round import Context, leaves, proved_by, select_uplink
+from golsc_rules.comm.round import (
+    Context,
+    full_information,
+    select_uplink,
+    selection_rate,
+    uplink_scorer,
+)
 from golsc_rules.inductive.content import semantic_entropy
 from golsc_rules.inductive.model import Evidence, score_rule
 from golsc_rules.ir.rounds import Round
@@ -48,14 +53,14 @@ class ScoreReport:
     bits: int
     gamma_s: float
     ul_sr: float | None
+    unscored: tuple[str, ...] = ()  # rules whose dials did not converge
 
 
 def score_vehicle(ctx: Context, rnd: Round, vehicle: str, k: int, options: enc.Options
                   ) -> ScoreReport:
     vocab = ctx.vocab
     knowledge = sorted(dict.fromkeys(as_lit(f) for f in rnd.view(vehicle)), key=sort_key)
-    scorer = enc.Scorer(ctx.models, vocab, knowledge, proved_by(ctx, knowledge), options,
-                        ctx.cache, lambda atoms: proved_by(ctx, atoms), vehicle)
+    scorer = uplink_scorer(ctx, knowledge, options, vehicle)
     ev0 = Evidence(scorer.entities, {})
     ev = Evidence(scorer.entities, enc.evidence_values(knowledge, vocab))
     hyps = []
@@ -73,25 +78,14 @@ def score_vehicle(ctx: Context, rnd: Round, vehicle: str, k: int, options: enc.O
     loss = {r: scorer.rule_loss(r, c) for r, c in scorer.beliefs([]).items()}
     gains = [(atom_text(a), enc._gain(scorer, enc.Unit((a,)), [], set(), loss, code))
              for a in knowledge]
-    sel = select_uplink(ctx, knowledge, "semantic", k, "", code, options, vehicle)
-    full = ctx.engine.closure(list(fuse(ctx.engine, rnd.sources()).facts))
-    relevant = set()
-    for d in full.atoms():
-        relevant |= leaves(full, d)
-    rel = [a for a in knowledge if a in relevant]
-    sent = set(sel.atoms)
-    sr = sum(1 for a in rel if a in sent) / len(rel) if rel else None
+    sel = select_uplink(ctx, knowledge, "semantic", k, "", code, options, vehicle, scorer)
+    _, _, relevant = full_information(ctx, rnd)
+    sr = selection_rate([a for a in knowledge if a in relevant], set(sel.atoms))
     prior_c = np.array([h.prior for h in hyps])
-    post_c = np.array([_belief(scorer, sel.atoms, h) for h in hyps]) if hyps else prior_c
+    sent = scorer.beliefs(list(sel.atoms))
+    post_c = np.array([sent[h.rule_id][scorer.subjects[h.rule_id].index(h.subject)]
+                       for h in hyps]) if hyps else prior_c
     gamma = float(semantic_entropy(prior_c) - semantic_entropy(post_c)) if hyps else 0.0
     return ScoreReport(vehicle, k, options, tuple(hyps), tuple(gains),
-                       tuple(atom_text(a) for a in sel.atoms), sel.bits, gamma, sr)
-
-
-def _belief(scorer: enc.Scorer, atoms: tuple, h: HypothesisScore) -> float:
-    key = (tuple(atoms), h.rule_id)
-    cache = scorer.__dict__.setdefault("_beliefs", {})
-    if key not in cache:
-        i = next(j for j, m in enumerate(scorer.models) if m.rule_id == h.rule_id)
-        cache[key] = scorer.beliefs(list(atoms), [i])[h.rule_id]
-    return float(cache[key][scorer.subjects[h.rule_id].index(h.subject)])
+                       tuple(atom_text(a) for a in sel.atoms), sel.bits, gamma, sr,
+                       sel.unscored)

@@ -28,7 +28,6 @@ from golsc_rules.inductive.hypotheses import RuleModel
 from golsc_rules.inductive.language import (
     Cube,
     MAX_LEAVES,
-    Partition,
     Term,
     TooManyLeaves,
     cube_mass,
@@ -168,9 +167,9 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     p_obs = np.clip(p_cube[which], 0.0, 1.0)
     activation = _activation(keys, p_obs, subjects)
     return RuleScore(model.rule_id, tuple(subjects), activation,
-                     _generalization(part, pa[:, 0], rho, log2_sizes), dials, M,
-                     len(part.leaves), _log_c_mean_width(part, soft, log2_sizes, dials, prior, M),
-                     _log_c_exact(part, soft, log2_sizes, prior, M) if exact else None,
+                     _generalization(pa[:, 0], rho, log2_sizes), dials, M,
+                     len(part.leaves), _log_c_mean_width(soft, log2_sizes, dials, prior, M),
+                     _log_c_exact(soft, log2_sizes, prior, M) if exact else None,
                      dict(zip(keys, p_obs.tolist())))
 
 
@@ -226,8 +225,8 @@ def _activation(keys: Sequence[tuple[str, ...]], p_obs: np.ndarray, subjects: Se
     return np.array([0.0 - np.expm1(log_none[s]) for s in subjects], dtype=float)  # no -0.0
 
 
-def _generalization(part: Partition, p_antecedent: np.ndarray, rho: np.ndarray,
-                    log2_sizes: np.ndarray) -> float:
+def _generalization(p_antecedent: np.ndarray, rho: np.ndarray, log2_sizes: np.ndarray
+                    ) -> float:
     """eq:rsdc-genpost for forall (A -> C): F = types with A and not C. C (the duty) is never
     observed, so half of each leaf's A-types are forbidden; no forbidden type is uniquely
     observed, and c = prod_{i in F} (1 - rho_post_i)."""
@@ -237,22 +236,41 @@ def _generalization(part: Partition, p_antecedent: np.ndarray, rho: np.ndarray,
     return float(np.exp(log_c)) if np.isfinite(log_c) else 0.0
 
 
-def _log_c_mean_width(part: Partition, soft: np.ndarray, log2_sizes: np.ndarray,
-                      dials: Dials, prior: Prior, M: int) -> float:
+@dataclass(frozen=True)
+class _Implicated:
+    """The leaves whose types the evidence implicates (soft count > 0), grouped."""
+
+    sizes: np.ndarray  # types in each implicated leaf
+    counts: np.ndarray  # the soft count of each of their types
+    r: float  # implicated types
+    unimplicated: float  # the other types
+
+    @classmethod
+    def of(cls, soft: np.ndarray, log2_sizes: np.ndarray) -> _Implicated:
+        sizes = np.exp2(log2_sizes)
+        per_type = soft / sizes
+        seen = per_type > 0
+        return cls(sizes[seen], per_type[seen], float(np.sum(sizes[seen])),
+                   float(np.sum(sizes[~seen])))
+
+    def log_L(self, lam: float, lam_w: np.ndarray | float, M: int) -> np.ndarray:
+        """eq:rsdc-Lw with the soft counts, for each lambda / w in `lam_w`."""
+        lam_w = np.atleast_1d(lam_w)
+        per_leaf = gammaln(self.counts[None, :] + lam_w[:, None]) - gammaln(lam_w[:, None])
+        return gammaln(lam) - gammaln(lam + M) + per_leaf @ self.sizes
+
+
+def _log_c_mean_width(soft: np.ndarray, log2_sizes: np.ndarray, dials: Dials, prior: Prior,
+                      M: int) -> float:
     """eq:rsdc-softmarg, grouped: every type of a leaf has the same soft count."""
     if M == 0:
         return 0.0
-    sizes = np.exp2(log2_sizes)
-    per_type = soft / sizes
-    lam_bar = dials.lam_bar
-    seen = per_type > 0
-    terms = sizes[seen] * (np.log(prior.rho0) + gammaln(per_type[seen] + lam_bar)
-                           - gammaln(lam_bar))
-    return float(gammaln(prior.lam) - gammaln(prior.lam + M) + np.sum(terms))
+    imp = _Implicated.of(soft, log2_sizes)
+    return float(imp.r * np.log(prior.rho0) + imp.log_L(prior.lam, dials.lam_bar, M)[0])
 
 
-def _log_c_exact(part: Partition, soft: np.ndarray, log2_sizes: np.ndarray, prior: Prior,
-                 M: int) -> float | None:
+def _log_c_exact(soft: np.ndarray, log2_sizes: np.ndarray, prior: Prior, M: int
+                 ) -> float | None:
     """eq:rsdc-expectation with the soft counts: the support holds every implicated type
     (r of them) and J ~ Binomial(|U|, rho0) of the |U| = K - r others, and c(e) =
     rho0^r E_J[L_{r+J}], summed exactly over J when |U| <= EXACT_MAX_UNIMPLICATED (with any
@@ -260,17 +278,10 @@ def _log_c_exact(part: Partition, soft: np.ndarray, log2_sizes: np.ndarray, prio
     For complete observations this is the paper's exact Poisson-binomial sum (exact.py)."""
     if M == 0:
         return 0.0
-    sizes = np.exp2(log2_sizes)
-    per_type = soft / sizes
-    seen = per_type > 0
-    r = float(np.sum(sizes[seen]))
-    unimplicated = float(np.sum(sizes[~seen]))
-    if unimplicated > EXACT_MAX_UNIMPLICATED:
+    imp = _Implicated.of(soft, log2_sizes)
+    if imp.unimplicated > EXACT_MAX_UNIMPLICATED:
         return None
-    J = np.arange(int(unimplicated) + 1, dtype=float)
-    lam_w = prior.lam / (r + J)  # one lambda / w per support width
-    logL = (gammaln(prior.lam) - gammaln(prior.lam + M)
-            + np.sum(sizes[seen][None, :] * (gammaln(per_type[seen][None, :] + lam_w[:, None])
-                                             - gammaln(lam_w[:, None])), axis=1))
-    log_pb = binom.logpmf(J, int(unimplicated), prior.rho0)
-    return float(r * np.log(prior.rho0) + logsumexp(log_pb + logL))
+    J = np.arange(int(imp.unimplicated) + 1, dtype=float)
+    log_pb = binom.logpmf(J, int(imp.unimplicated), prior.rho0)
+    logL = imp.log_L(prior.lam, prior.lam / (imp.r + J), M)  # one lambda / w per width
+    return float(imp.r * np.log(prior.rho0) + logsumexp(log_pb + logL))
