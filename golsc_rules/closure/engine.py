@@ -256,6 +256,20 @@ class Closure:
         return Derivation(Lit(lit.pred, lit.args, Kind.DERIVED), clause.rule_id,
                           tuple(g for g in ground if not g.naf), tuple(g for g in ground if g.naf))
 
+    def subjects_by_rule(self) -> dict[str, set[str]]:
+        """rule id -> the first arguments of the derived atoms whose kept derivation is by
+        one of its clauses (`GIVEN` for atoms given as facts): what `derivations` says of
+        them, without building the derivations."""
+        R, arity, clauses = self._state.R, self._state.arity, self.engine.program.clauses
+        out: dict[str, set[str]] = {}
+        for pred in self.engine._sorted_preds[False]:
+            one = arity[pred] == 1
+            for key, found in R[pred].items():
+                rule = (GIVEN if found is None else
+                        clauses[found if isinstance(found, int) else found[0]].rule_id)
+                out.setdefault(rule, set()).add(key if one else key[0])
+        return out
+
     def derivations(self, hidden: bool = False) -> tuple[Derivation, ...]:
         """One derivation per derived atom, sorted by atom."""
         return tuple(self.derivation(a) for a in self.atoms(hidden))  # type: ignore[misc]

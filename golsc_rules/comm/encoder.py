@@ -31,7 +31,7 @@ import numpy as np
 
 from golsc_rules.comm.message import Code, atom_text, sort_key
 from golsc_rules.inductive.hypotheses import RuleModel, subject_entities
-from golsc_rules.inductive.model import Evidence, Prior, RuleScore, WmcCache, score_rule
+from golsc_rules.inductive.model import Evidence, Prior, RuleScore, WmcCache, rule_activation, score_rule
 from golsc_rules.inductive.support import DialsNotConverged
 from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary
 from golsc_rules.ir.vocabulary import Vocabulary
@@ -174,16 +174,17 @@ class Scorer:
     def beliefs(self, atoms: Sequence[Lit], only: Sequence[int] | None = None
                 ) -> dict[str, np.ndarray]:
         """c(h | atoms) for the hypotheses of every rule in play (or of `only`)."""
-        values = evidence_values(atoms, self.vocab)
+        by_pred: dict[str, list[tuple[tuple[str, tuple[str, ...]], bool]]] = {}
+        for item in sorted(evidence_values(atoms, self.vocab).items()):
+            by_pred.setdefault(item[0][0], []).append(item)
         chosen = self.models if only is None else [self.models[i] for i in only]
         out = {}
-        for m in chosen:
-            preds = m.predicates
-            local = {k: v for k, v in values.items() if k[0] in preds}
-            key = (m.rule_id, tuple(sorted(local.items())))
+        for m in chosen:  # the rule's evidence: the values of its predicates, in one order
+            items = tuple(x for p in m.sorted_predicates for x in by_pred.get(p, ()))
+            key = (m.rule_id, items)
             found = self._memo.get(key)
             if found is None:
-                found = self._memo[key] = self._score(m, local)
+                found = self._memo[key] = self._score(m, dict(items))
             out[m.rule_id] = found
         if self.prove is not None and atoms:
             for rid, subjects in self.prove(atoms).items():
@@ -197,8 +198,12 @@ class Scorer:
     def _score(self, m: RuleModel, values: dict[tuple[str, tuple[str, ...]], bool]
                ) -> np.ndarray:
         """A rule's hypotheses on evidence restricted to its language (memoised by it)."""
+        evidence = Evidence(self.entities, values)
         try:
-            return self._value(score_rule(m, Evidence(self.entities, values), self.options.prior,
+            if self.options.family == "activation":  # the same numbers, first order when cheap
+                return rule_activation(m, evidence, self.options.prior, self.subjects[m.rule_id],
+                                       self.cache)
+            return self._value(score_rule(m, evidence, self.options.prior,
                                           self.subjects[m.rule_id], self.cache))
         except DialsNotConverged:
             self.unscored.add(m.rule_id)

@@ -24,7 +24,7 @@ from golsc_rules.inductive.model import Evidence, WmcCache, score_rule
 from golsc_rules.ir.corpus import Corpus
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.formula import Atom
-from golsc_rules.ir.program import Kind, Lit
+from golsc_rules.ir.program import Kind, Lit, restrict
 from golsc_rules.ir.rounds import Round
 from golsc_rules.ir.vocabulary import Vocabulary
 
@@ -140,7 +140,7 @@ def uplink_scorer(ctx: Context, knowledge: Sequence[Lit], options: enc.Options,
     """The hypotheses of a sender's view, with deduction on the messages (`proved_by`)."""
     cands = sorted(dict.fromkeys(knowledge), key=sort_key)
     return enc.Scorer(ctx.models, ctx.vocab, cands, proved_by(ctx, knowledge), options,
-                      ctx.cache, lambda atoms: proved_by(ctx, atoms), sender)
+                      ctx.cache, Prover(ctx, cands), sender)
 
 
 def select_uplink(ctx: Context, knowledge: Sequence[Lit], strategy: str, k: int | None,
@@ -175,10 +175,20 @@ def _baseline(ctx: Context, cands: Sequence[Lit], strategy: str, k: int | None, 
 
 def proved_by(ctx: Context, atoms: Sequence[Lit]) -> dict[str, set[str]]:
     """rule id -> the subjects (first head argument) of the duties it derives from the atoms."""
-    proved: dict[str, set[str]] = {}
-    for d in ctx.engine.closure(list(atoms)).derivations():
-        proved.setdefault(d.rule_id, set()).add(d.atom.args[0])
-    return proved
+    return ctx.engine.closure(list(atoms)).subjects_by_rule()
+
+
+class Prover:
+    """`proved_by` for the messages drawn from one sender's knowledge: closures over the
+    program restricted to the clauses that can fire on atoms of those names
+    (`ir.program.restrict`), the same closures at a fraction of the cost."""
+
+    def __init__(self, ctx: Context, knowledge: Sequence[Lit]) -> None:
+        self.engine = Engine(restrict(ctx.engine.program, {a.name for a in knowledge}),
+                             ctx.vocab)
+
+    def __call__(self, atoms: Sequence[Lit]) -> dict[str, set[str]]:
+        return self.engine.closure(list(atoms)).subjects_by_rule()
 
 
 def select_downlink(ctx: Context, rsu: Closure, vehicle: str, uplink: Sequence[Lit],

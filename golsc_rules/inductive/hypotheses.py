@@ -44,6 +44,10 @@ class RuleModel:
         return frozenset(p for p, _ in self.language.slots)
 
     @cached_property
+    def sorted_predicates(self) -> tuple[str, ...]:
+        return tuple(sorted(self.predicates))
+
+    @cached_property
     def body_predicates(self) -> frozenset[str]:
         """The predicates of the premises (exceptions left out)."""
         return frozenset(self.language.slots[s][0] for t in self.terms for s, _ in t.body)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 import dataclasses
+import itertools
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -27,14 +28,13 @@ from scipy.stats import binom
 from golsc_rules.inductive.hypotheses import RuleModel
 from golsc_rules.inductive.language import (
     Cube,
+    Language,
     MAX_LEAVES,
     Term,
     TooManyLeaves,
     cube_mass,
     cube_of,
-    distinct,
     masks,
-    observation_cubes,
     partition,
     wmc,
 )
@@ -104,6 +104,15 @@ class WmcCache:
     def __init__(self) -> None:
         self._found: dict[tuple[str, str, int, int], tuple[float, float]] = {}
         self._memos: dict[tuple[str, str], dict] = {}
+        self._tables: dict[tuple[str, str], _FirstOrder] = {}
+
+    def first_order(self, model: RuleModel, prior: Prior) -> _FirstOrder:
+        """The rule's table of P(antecedent | cube) by bit masks (`rule_activation`)."""
+        key = (model.rule_id, prior.key)
+        found = self._tables.get(key)
+        if found is None:
+            found = self._tables[key] = _FirstOrder(self, model, prior)
+        return found
 
     def get(self, model: RuleModel, prior: Prior, leaf: tuple[int, int], rates: np.ndarray
             ) -> tuple[float, float]:
@@ -121,6 +130,19 @@ class WmcCache:
         return found
 
 
+class _FirstOrder(dict):
+    """P(antecedent | cube) under a prior for one rule, by the cube's bit masks."""
+
+    def __init__(self, cache: WmcCache, model: RuleModel, prior: Prior) -> None:
+        super().__init__()
+        self.cache, self.model, self.prior = cache, model, prior
+        self.rates = prior.slot_rates(model)
+
+    def add(self, cell: tuple[int, int]) -> float:
+        p = self[cell] = self.cache.get(self.model, self.prior, cell, self.rates)[1]
+        return p
+
+
 def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Sequence[str],
                cache: WmcCache | None = None, exact: bool = False,
                max_leaves: int = MAX_LEAVES, mean_field_free: int = MEAN_FIELD_FREE
@@ -129,8 +151,7 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     cache = cache or WmcCache()
     lang = model.language
     entities = tuple(dict.fromkeys((*evidence.entities, *subjects)))
-    keys, cubes = observation_cubes(lang, entities, evidence.values)
-    uniq, mult, which = distinct(cubes)
+    keys, uniq, mult, which = observations(lang, entities, evidence.values)
     M = len(keys)
     if uniq and min(lang.T - len(c) for c in uniq) >= mean_field_free and not exact:
         return _mean_field(model, prior, subjects, keys, uniq, mult, which, cache)
@@ -171,6 +192,120 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
                      len(part.leaves), _log_c_mean_width(soft, log2_sizes, dials, prior, M),
                      _log_c_exact(soft, log2_sizes, prior, M) if exact else None,
                      dict(zip(keys, p_obs.tolist())))
+
+
+def rule_activation(model: RuleModel, evidence: Evidence, prior: Prior,
+                    subjects: Sequence[str], cache: WmcCache | None = None) -> np.ndarray:
+    """`score_rule(...).activation`, the same numbers, computed for the subjects' observations
+    only when the first-order regime holds (every observation cube leaves `MEAN_FIELD_FREE`
+    slots free): there a pair's probability of the antecedent is its cube's weighted model count
+    and nothing couples the pairs, so neither the other pairs, the dials nor the marginal are
+    needed. Otherwise the grouped model is run in full (`score_rule`)."""
+    cache = cache or WmcCache()
+    lang = model.language
+    entities = tuple(dict.fromkeys((*evidence.entities, *subjects)))
+    m1, m2, duo = _observation_masks(lang, evidence.values)
+    if not _first_order(lang, entities, m1, m2, duo):
+        return score_rule(model, evidence, prior, subjects, cache).activation
+    table = cache.first_order(model, prior)
+    none = (0, 0)
+    keys: list[tuple[str, ...]] = []
+    cells: list[tuple[int, int]] = []
+    for s in subjects:
+        f1, v1 = m1.get(s, none)
+        if lang.pair:
+            for b in entities:
+                if b != s:
+                    f2, v2 = m2.get(b, none)
+                    fd, vd = duo.get((s, b), none)
+                    keys.append((s, b))
+                    cells.append((f1 | f2 | fd, v1 | v2 | vd))
+        else:
+            keys.append((s,))
+            cells.append((f1, v1))
+    probs = [table[c] if c in table else table.add(c) for c in cells]
+    return _activation(keys, np.clip(np.array(probs, dtype=float), 0.0, 1.0), subjects)
+
+
+Masks = dict[str, tuple[int, int]]
+
+
+def observations(lang: Language, entities: Sequence[str], values: Values
+                 ) -> tuple[tuple[tuple[str, ...], ...], tuple[Cube, ...], np.ndarray,
+                            np.ndarray]:
+    """`language.distinct(language.observation_cubes(...)[1])` with the observations' keys,
+    computed on bit masks: the observations (pairs or entities), the distinct cubes in order of
+    first appearance, their multiplicities and the index of each observation's cube."""
+    m1, m2, duo = _observation_masks(lang, values)
+    none = (0, 0)
+    keys: tuple[tuple[str, ...], ...]
+    if lang.pair:
+        keys = tuple(itertools.permutations(entities, 2))
+        cells = []
+        for a, b in keys:
+            f1, v1 = m1.get(a, none)
+            f2, v2 = m2.get(b, none)
+            fd, vd = duo.get((a, b), none)
+            cells.append((f1 | f2 | fd, v1 | v2 | vd))
+    else:
+        keys = tuple((e,) for e in entities)
+        cells = [m1.get(e, none) for e in entities]
+    order: dict[tuple[int, int], int] = {}
+    which = np.fromiter((order.setdefault(c, len(order)) for c in cells), dtype=np.intp,
+                        count=len(cells))
+    mult = np.bincount(which, minlength=len(order)).astype(float)
+    return keys, tuple(cube_of(*c) for c in order), mult, which
+
+
+def _observation_masks(lang: Language, values: Values
+                       ) -> tuple[Masks, Masks, dict[tuple[str, str], tuple[int, int]]]:
+    """The literals of the evidence as bit masks (fixed slots, true slots): those that an
+    entity puts in the first and in the second place of a pair's cube, and those of a pair
+    (the pieces `language.observation_cubes` joins into cubes; their slots are disjoint)."""
+    where = lang.index
+    m1: Masks = {}
+    m2: Masks = {}
+    duo: dict[tuple[str, str], tuple[int, int]] = {}
+
+    def put(table: dict, key: object, slot: int | None, v: bool) -> None:
+        if slot is not None:
+            f, t = table.get(key, (0, 0))
+            table[key] = (f | 1 << slot, t | (1 << slot if v else 0))
+
+    for (pred, args), v in values.items():
+        if len(args) == 1:
+            put(m1, args[0], where.get((pred, (1,))), v)
+            put(m2, args[0], where.get((pred, (2,))), v)
+        elif len(args) == 2:
+            a, b = args
+            if a == b:
+                put(m1, a, where.get((pred, (1, 1))), v)
+                put(m2, a, where.get((pred, (2, 2))), v)
+            else:
+                put(duo, (a, b), where.get((pred, (1, 2))), v)
+                put(duo, (b, a), where.get((pred, (2, 1))), v)
+    return m1, m2, duo
+
+
+def _first_order(lang: Language, entities: Sequence[str], m1: Masks, m2: Masks,
+                 duo: dict[tuple[str, str], tuple[int, int]]) -> bool:
+    """Whether `score_rule` takes the first-order path: some observation, and every cube
+    fixes at most T - MEAN_FIELD_FREE slots."""
+    most = lang.T - MEAN_FIELD_FREE
+    if most < 0:
+        return False
+    if not lang.pair:
+        return bool(entities) and all(m1.get(e, (0, 0))[0].bit_count() <= most
+                                      for e in entities)
+    if len(entities) < 2:
+        return False
+    c1 = {e: m1.get(e, (0, 0))[0].bit_count() for e in entities}
+    c2 = {e: m2.get(e, (0, 0))[0].bit_count() for e in entities}
+    cd = {k: f.bit_count() for k, (f, _) in duo.items()}
+    if max(c1.values()) + max(c2.values()) + max(cd.values(), default=0) <= most:
+        return True
+    return all(c1[a] + c2[b] + cd.get((a, b), 0) <= most
+               for a in entities for b in entities if a != b)
 
 
 def _mean_field(model: RuleModel, prior: Prior, subjects: Sequence[str],
@@ -217,12 +352,15 @@ def singular_probability(model: RuleModel, evidence: Evidence, prior: Prior,
 
 def _activation(keys: Sequence[tuple[str, ...]], p_obs: np.ndarray, subjects: Sequence[str]
                 ) -> np.ndarray:
-    """c(some pair (e, b) satisfies A) = 1 - prod_b (1 - p_(e,b)), per subject e."""
+    """c(some pair (e, b) satisfies A) = 1 - prod_b (1 - p_(e,b)), per subject e (the logs
+    summed in the order of the pairs, so that every path gives the same numbers)."""
+    with np.errstate(divide="ignore"):  # p = 1: log(0) = -inf, no pair can fail
+        terms = np.log1p(-p_obs).tolist()
     log_none = dict.fromkeys(subjects, 0.0)
-    for key, p in zip(keys, p_obs):
+    for key, t in zip(keys, terms):
         if key[0] in log_none:
-            log_none[key[0]] += float(np.log1p(-p)) if p < 1.0 else -np.inf
-    return np.array([0.0 - np.expm1(log_none[s]) for s in subjects], dtype=float)  # no -0.0
+            log_none[key[0]] += t
+    return 0.0 - np.expm1(np.array([log_none[s] for s in subjects], dtype=float))  # no -0.0
 
 
 def _generalization(p_antecedent: np.ndarray, rho: np.ndarray, log2_sizes: np.ndarray

@@ -164,6 +164,32 @@ class Program:
                              if lit.kind is not Kind.DERIVED}))
 
 
+def restrict(program: Program, inputs: Iterable[str]) -> Program:
+    """The clauses of the program that can fire on scenes whose atoms have these names
+    (``P`` and ``~P``), with its strata and components kept in their order: a clause whose
+    positive premise names neither one of the inputs nor the head of a clause that can fire
+    never fires, so every closure over such a scene is the same in both programs."""
+    names = set(inputs)
+    heads: set[str] = set()
+    alive = [False] * len(program.clauses)
+    grew = True
+    while grew:
+        grew = False
+        for i, c in enumerate(program.clauses):
+            if not alive[i] and all(
+                    lit.naf or (lit.pred in heads if lit.kind is Kind.DERIVED
+                                else lit.name in names) for lit in c.body):
+                alive[i] = grew = True
+                heads.add(c.head.pred)
+    clauses = tuple(c for c, a in zip(program.clauses, alive) if a)
+    return Program(clauses,
+                   tuple(t for t in (tuple(p for p in s if p in heads) for s in program.strata)
+                         if t),
+                   tuple(t for t in (tuple(p for p in c if p in heads)
+                                     for c in program.components) if t),
+                   tuple(a for a in program.auxiliaries if a.name in heads))
+
+
 def is_auxiliary(pred: str) -> bool:
     return pred.startswith(UNLESS_PREFIX)
 
