@@ -64,9 +64,10 @@ def test_the_second_command_is_the_ci_test_command():
     assert normalize(commands[1])[:3] == ["python", "-m", "pytest"]
 
 
-def test_the_ci_script_installs_the_test_extra():
-    assert "'.[test]'" in CI or '".[test]"' in CI
-    assert "'.[test]'" in quick_start()[0]
+def test_the_ci_script_installs_the_test_and_simulator_extras():
+    """The replay tests run in the default test run: CI and README install what they need."""
+    assert "'.[test,sim]'" in CI
+    assert "'.[test,sim]'" in quick_start()[0]
 
 
 def test_relative_links_in_readme_and_docs_resolve():

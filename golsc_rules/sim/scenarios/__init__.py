@@ -1,0 +1,9 @@
+"""The replay scenarios, one module each; SCENARIOS maps a module name to its Scenario."""
+
+from __future__ import annotations
+
+from golsc_rules.sim.scenarios import crossing_occluded, pedestrian_truck
+from golsc_rules.sim.world import Scenario
+
+SCENARIOS: dict[str, Scenario] = {m.SCENARIO.name: m.SCENARIO
+                                  for m in (crossing_occluded, pedestrian_truck)}

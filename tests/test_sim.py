@@ -1,0 +1,137 @@
+"""The simulator layer on real highway-env: perception, descriptions, policy, metrics, replays."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from golsc_rules.sim import describe as D
+from golsc_rules.sim.metrics import infraction_penalty
+from golsc_rules.sim.perception import blocked, footprint, sensor_position, sight
+from golsc_rules.sim.policy import RulePolicy
+from golsc_rules.sim.replay import default_context, observe, replay, sights_of
+from golsc_rules.sim.scenarios import SCENARIOS
+from golsc_rules.sim.truth import snapshot
+from golsc_rules.sim.world import Actor, Layout, Scenario, make_env
+
+CROSSING = SCENARIOS["crossing_occluded"]
+PEDESTRIAN = SCENARIOS["pedestrian_truck"]
+
+
+def short(scenario: Scenario, duration: float = 9.0) -> Scenario:
+    """The scenario cut after its hazard (the default test run must stay fast)."""
+    return dataclasses.replace(scenario, duration=duration)
+
+
+# ---- perception --------------------------------------------------------------------------------
+def test_a_car_behind_a_parked_truck_is_not_seen() -> None:
+    behind = Scenario("t", "t", Layout(), (
+        Actor("v1", "car", controlled=True, arm=0, s0=40.0),
+        Actor("t1", "parked_truck", start=(2.0, 50.0), heading=-np.pi / 2),
+        Actor("v2", "car", controlled=True, arm=0, s0=80.0),
+        Actor("v3", "car", controlled=True, arm=2, s0=75.0)))
+    env = make_env(behind, 0)
+    seen = {s.observer: s for s in sights_of(env, behind)}
+    assert "v2" in seen["v1"].hidden and "t1" in seen["v1"].seen
+    assert "v1" in seen["v2"].hidden  # the truck hides both ways
+    assert "v2" in seen["v3"].seen  # from the north nothing is in the way
+
+
+def test_sight_lines_cross_footprints() -> None:
+    square = np.array([[[4.0, -1.0], [6.0, -1.0], [6.0, 1.0], [4.0, 1.0]]])
+    points = np.array([[10.0, 0.0], [10.0, 5.0], [5.0, 0.0]])
+    assert blocked(np.zeros(2), points, square).tolist() == [True, False, True]
+
+
+def test_the_crossing_vehicles_cannot_see_each_other_on_the_approach() -> None:
+    env = make_env(CROSSING, 0)
+    for _ in range(6):
+        env.step(None)
+    v1 = sight("v1", env.actors, [footprint(o) for o in env.road.objects
+                                  if type(o).__name__ == "Building"])
+    assert "v2" in v1.hidden and "v2" not in v1.seen
+
+
+# ---- descriptions ------------------------------------------------------------------------------
+def test_descriptions_parse_to_exactly_the_facts_stated() -> None:
+    corpus, _ = default_context()
+    env = make_env(PEDESTRIAN, 0)
+    for _ in range(10):
+        env.step(None)
+    truth = snapshot(env, PEDESTRIAN)
+    s = sight("v2", env.actors, [])
+    polygons = {n: footprint(o) for n, o in env.actors.items()}
+    facts = D.vehicle_facts(truth, s, [], polygons, sensor_position(env.actors["v2"]), False, 1)
+    sorts = {a.name: a.sort for a in PEDESTRIAN.actors} | {D.INTERSECTION: "intersection"}
+    text = D.write(corpus.vocabulary, sorts, facts)
+    desc = D.read(corpus, "v2", text)
+    parsed = {(f.atom.pred, f.atom.args, f.negated) for f in desc.facts}
+    assert parsed == set(facts)
+    assert "It is not the case that v2 is stopped." in text or "V2 is stopped." in text
+    assert len(desc.facts) > 20  # views hold many facts that do not matter to the hazard
+
+
+def test_a_round_is_built_from_the_views_and_the_roadside_unit() -> None:
+    corpus, _ = default_context()
+    env = make_env(CROSSING, 0)
+    for _ in range(8):
+        env.step(None)
+    obs = observe(env, CROSSING, corpus)
+    assert obs.round.vehicles == ("v1", "v2", "v3")
+    rsu = {str(f) for f in obs.round.rsu}
+    assert "~CanSee(v1, v2)" in rsu
+    v3 = {str(f) for f in dict(obs.round.views)["v3"]}
+    assert {"ArrivedSameTime(v1, v2)", "OnRightOf(v2, v1)", "PathsCross(v1, v2)"} <= v3
+
+
+# ---- policy and metrics ------------------------------------------------------------------------
+@pytest.mark.parametrize(("duties", "action", "cap"), [
+    ((), "go", float("inf")),
+    (("MustScan(v1)", "ShouldCreep(v1)"), "go", float("inf")),
+    (("MustDriveAtMost15mph(v1)",), "slow", 15 * 0.44704),
+    (("MustSlow(v1)", "MustDriveAtMost15mph(v1)"), "slow", 4.0),
+    (("MustYield(v1, v2)", "MustSlow(v1)"), "stop", 0.0),
+    (("MustStop(v1)",), "stop", 0.0),
+    (("MustNotOvertake(v1, t1)",), "keep", float("inf")),
+    (("MustYield(v2, v1)",), "go", float("inf")),  # another vehicle's duty
+])
+def test_policy_table(duties: tuple[str, ...], action: str, cap: float) -> None:
+    command = RulePolicy().decide("v1", duties)
+    assert (command.action, command.cap) == (action, cap)
+
+
+def test_infraction_penalty_arithmetic() -> None:
+    assert infraction_penalty([], 0, 0, 0.0) == 1.0
+    assert infraction_penalty(["pedestrian"], 0, 0, 0.0) == 0.5
+    assert infraction_penalty(["vehicle", "large_vehicle"], 0, 0, 0.0) == pytest.approx(0.36)
+    assert infraction_penalty(["static"], 1, 1, 0.25) == pytest.approx(0.65 * 0.7 * 0.8 * 0.75)
+
+
+# ---- replays -----------------------------------------------------------------------------------
+@pytest.mark.parametrize("scenario", [CROSSING, PEDESTRIAN], ids=lambda s: s.name)
+def test_none_collides_and_full_does_not(scenario: Scenario) -> None:
+    alone, _ = replay(short(scenario), "none", 25, 0)
+    shared, _ = replay(short(scenario), "full", 25, 0)
+    assert any(c.vehicle == scenario.victim and c.partner == scenario.hazard
+               for c in alone.collisions)
+    assert shared.collisions == () and shared.min_gap > 0.5
+    victim = next(v for v in shared.vehicles if v.metrics.name == scenario.victim)
+    assert victim.ul_sr == 1.0 and victim.metrics.ds > 0
+
+
+def test_same_seed_same_record() -> None:
+    a, _ = replay(short(CROSSING, 6.0), "uniform", 10, 3)
+    b, _ = replay(short(CROSSING, 6.0), "uniform", 10, 3)
+    assert a == b and a.record() == b.record()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario", list(SCENARIOS.values()), ids=lambda s: s.name)
+def test_hazard_over_seeds(scenario: Scenario) -> None:
+    for seed in range(5):
+        alone, _ = replay(scenario, "none", 25, seed)
+        shared, _ = replay(scenario, "full", 25, seed)
+        assert alone.unsafe, (scenario.name, seed)
+        assert not shared.unsafe, (scenario.name, seed)
