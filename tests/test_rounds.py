@@ -93,12 +93,12 @@ def test_a_round_is_parsed(vocab: Vocabulary) -> None:
 def test_a_view_is_the_vehicles_knowledge_with_sort_facts(vocab: Vocabulary) -> None:
     rnd, _ = parse(EXAMPLE, vocab)
     assert rnd is not None
-    assert texts(rnd.view("v1")) == ["Vehicle(v1)", "RoadUser(v1)", "Pedestrian(p1)",
-                                     "RoadUser(p1)", "InPathOf(p1, v1)", "~CanSee(v1, p1)"]
-    assert texts(rnd.view("v2")) == ["Vehicle(v2)", "RoadUser(v2)", "Intersection(i1)",
+    assert texts(rnd.view("v1")) == ["Vehicle(v1)", "RoadUser(v1)", "Object(v1)", "Pedestrian(p1)",
+                                     "RoadUser(p1)", "Object(p1)", "InPathOf(p1, v1)", "~CanSee(v1, p1)"]
+    assert texts(rnd.view("v2")) == ["Vehicle(v2)", "RoadUser(v2)", "Object(v2)", "Intersection(i1)",
                                      "Place(i1)", "Approaching(v2, i1)"]
-    assert texts(rnd.rsu_view()) == ["Vehicle(v1)", "RoadUser(v1)", "LargeVehicle(t1)",
-                                     "Vehicle(t1)", "RoadUser(t1)", "Occludes(t1, v1)"]
+    assert texts(rnd.rsu_view()) == ["Vehicle(v1)", "RoadUser(v1)", "Object(v1)", "LargeVehicle(t1)",
+                                     "Vehicle(t1)", "RoadUser(t1)", "Object(t1)", "Occludes(t1, v1)"]
     assert [name for name, _ in rnd.sources()] == ["v1", "v2", "rsu"]
     assert dict(rnd.sources())["v2"] == rnd.view("v2")
     with pytest.raises(KeyError):
@@ -107,7 +107,7 @@ def test_a_view_is_the_vehicles_knowledge_with_sort_facts(vocab: Vocabulary) -> 
 
 def test_a_view_of_its_owner_alone_still_has_the_owners_sort(vocab: Vocabulary) -> None:
     rnd = round_of(vocab, {"v1": "motorcycle", "v2": "vehicle"}, {"v1": [], "v2": ["Stopped(v2)"]})
-    assert texts(rnd.view("v1")) == ["Motorcycle(v1)", "Vehicle(v1)", "RoadUser(v1)"]
+    assert texts(rnd.view("v1")) == ["Motorcycle(v1)", "Vehicle(v1)", "RoadUser(v1)", "Object(v1)"]
     assert [name for name, _ in rnd.sources()] == ["v1", "v2"]  # no rsu facts, no rsu source
 
 
@@ -235,8 +235,8 @@ def test_fusion_without_disagreement_is_the_union_in_first_occurrence_order(
                                "v2": ["Stopped(v2)", "~CanSee(v1, p1)"]})
     result = fuse(engine, rnd.sources())
     assert result.disagreements == ()
-    assert texts(result.facts) == ["Vehicle(v1)", "RoadUser(v1)", "Vehicle(v2)", "RoadUser(v2)",
-                                   "Pedestrian(p1)", "RoadUser(p1)", "InPathOf(p1, v1)",
+    assert texts(result.facts) == ["Vehicle(v1)", "RoadUser(v1)", "Object(v1)", "Vehicle(v2)", "RoadUser(v2)", "Object(v2)",
+                                   "Pedestrian(p1)", "RoadUser(p1)", "Object(p1)", "InPathOf(p1, v1)",
                                    "Stopped(v2)", "~CanSee(v1, p1)"]
     assert full_scene(engine, rnd) == result
     assert "MustStop(v1)" in must(engine, result.facts)  # PD-005c: premises from two views
@@ -383,17 +383,13 @@ def test_a_random_round_adds_vehicles_the_scene_lacks(vocab: Vocabulary) -> None
     assert diags == [] and rnd is not None and len(rnd.vehicles) == 4
 
 
-def test_no_random_fact_excludes_itself(vocab: Vocabulary) -> None:
-    """closure/generate.py can keep Following(e1, e1), which `exclusive Following(x, y),
-    Following(y, x)` forbids; random rounds leave such facts out."""
-    from golsc_rules.ir.rounds import excludes_itself
-
-    assert excludes_itself(vocab, Atom("Following", ("e1", "e1")))
-    assert not excludes_itself(vocab, Atom("Following", ("e1", "e2")))
+def test_no_random_fact_relates_an_entity_to_itself(vocab: Vocabulary) -> None:
+    """closure/generate.py can keep ArrivedSameTime(e5, e5) or Following(e1, e1) (which
+    `exclusive Following(x, y), Following(y, x)` forbids); no sensor reports such a fact, and
+    random rounds leave them out."""
     for seed in range(20):
         for facts in random_round(vocab, seed).get("views", {}).values():
-            assert not any(re.fullmatch(r"(Following|OnRightOf|ArrivedBefore|OnCurbSideOf)"
-                                        r"\((\w+), \2\)", f) for f in facts)
+            assert not any(re.fullmatch(r"~?\w+\((\w+), \1\)", f) for f in facts), facts
 
 
 # ---- the docs -------------------------------------------------------------------------------

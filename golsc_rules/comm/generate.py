@@ -14,7 +14,7 @@ import random
 from golsc_rules.closure.generate import random_scene
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.program import Program
-from golsc_rules.ir.rounds import VEHICLE, excludes_itself
+from golsc_rules.ir.rounds import VEHICLE
 from golsc_rules.ir.vocabulary import Vocabulary
 
 NO_RULES = Program((), (), ())
@@ -37,10 +37,11 @@ def random_round(vocab: Vocabulary, rng_seed: int, vehicles: int = 3, entities: 
         name = f"e{len(sorts)}"
         sorts[name] = VEHICLE
         owners.append(name)
-    # random_scene may keep an atom that an exclusive constraint forbids alone, like
-    # Following(e1, e1): a scene with it is invalid (E138), so it is left out
+    # random_scene may relate an entity to itself (`ArrivedSameTime(e5, e5)`, and
+    # `Following(e1, e1)`, which an exclusive constraint forbids: E138): no sensor reports
+    # that, so such facts are left out
     reported = [f for f in scene.facts if vocab.predicates[f.atom.pred].sort_of is None
-                and (f.negated or not excludes_itself(vocab, f.atom))][:facts]
+                and len(set(f.atom.args)) == len(f.atom.args)][:facts]
     views = _split(reported, owners, rng)
     _disagree(views, reported, disagreements, rng)
     return {"name": f"random-{rng_seed}",

@@ -154,18 +154,6 @@ def exclusive_pairs(vocab: Vocabulary, atoms: Iterable[Atom]
     return out
 
 
-def excludes_itself(vocab: Vocabulary, atom: Atom) -> bool:
-    """Whether an observable `exclusive` constraint forbids the atom on its own, like
-    `Following(v1, v1)` under `exclusive Following(x, y), Following(y, x)`."""
-    for ex in vocab.exclusions:
-        if ex.left.modality is None and ex.right.modality is None \
-                and ex.left.pred == ex.right.pred == atom.pred:
-            binding = _match(ex.left, atom, {})
-            if binding is not None and _match(ex.right, atom, binding) is not None:
-                return True
-    return False
-
-
 def _match(pattern: Pattern, atom: Atom, binding: dict[str, str]) -> dict[str, str] | None:
     out = dict(binding)
     for var, value in zip(pattern.args, atom.args):
