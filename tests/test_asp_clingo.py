@@ -58,19 +58,30 @@ def corpus_engine():
     return corpus, engine, names, asp.program_text(engine.program, names)
 
 
-def test_bundled_corpus_on_500_random_scenes(corpus_engine):
+def _random_scenes_agree(corpus_engine, n: int) -> tuple[int, int, int]:  # type: ignore[no-untyped-def]
     corpus, engine, names, text = corpus_engine
     rng = random.Random(20240501)
     derived = blocked = negative = 0
-    for i in range(500):
+    for i in range(n):
         scene = random_scene(corpus.vocabulary, engine.program, rng, rng.randint(2, 8))
         mine = ours(engine, scene)
         assert mine == clingo_closure(text, asp.facts_text(scene, names), names), f"scene {i}"
         derived += len(mine)
         negative += len(scene.negative())
         blocked += len(engine.closure(scene).atoms(hidden=True)) - len(mine)
+    return derived, negative, blocked
+
+
+def test_bundled_corpus_on_250_random_scenes(corpus_engine):
+    derived, negative, blocked = _random_scenes_agree(corpus_engine, 250)
     # the generated scenes exercise what they should
-    assert derived > 1000 and negative > 300 and blocked > 1000
+    assert derived > 500 and negative > 150 and blocked > 500
+
+
+@pytest.mark.slow
+def test_bundled_corpus_on_1000_random_scenes(corpus_engine):
+    derived, negative, blocked = _random_scenes_agree(corpus_engine, 1000)
+    assert derived > 2000 and negative > 600 and blocked > 2000
 
 
 def test_bundled_corpus_scene_with_strings_for_odd_entity_names(corpus_engine):

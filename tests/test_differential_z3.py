@@ -56,10 +56,10 @@ def run_random_scenes(bundled, seed: int, count: int) -> tuple[int, int, int]:
     return derived, blocked - derived, negative
 
 
-def test_bundled_corpus_on_500_random_scenes(bundled):
-    derived, blocked, negative = run_random_scenes(bundled, 20240601, 500)
+def test_bundled_corpus_on_250_random_scenes(bundled):
+    derived, blocked, negative = run_random_scenes(bundled, 20240601, 250)
     # the scenes exercise chains, exceptions that hold and reported-false facts
-    assert derived > 1000 and blocked > 1000 and negative > 300
+    assert derived > 500 and blocked > 500 and negative > 150
 
 
 @pytest.mark.slow

@@ -3,9 +3,16 @@
 from __future__ import annotations
 
 import dataclasses
+import json
+from pathlib import Path
 
 import numpy as np
 import pytest
+import typer
+from typer.testing import CliRunner
+
+from golsc_rules.cli.replay_cmd import record_text, register, replay_command
+from golsc_rules.ir.rounds import load_round
 
 from golsc_rules.sim import describe as D
 from golsc_rules.sim.metrics import infraction_penalty
@@ -18,6 +25,9 @@ from golsc_rules.sim.world import Actor, Layout, Scenario, make_env
 
 CROSSING = SCENARIOS["crossing_occluded"]
 PEDESTRIAN = SCENARIOS["pedestrian_truck"]
+LEFT_TURN = SCENARIOS["left_turn_truck"]
+STOPPED = SCENARIOS["stopped_hidden"]
+CUT = {"left_turn_truck": 9.0, "stopped_hidden": 11.0}  # [s] just after each hazard
 
 
 def short(scenario: Scenario, duration: float = 9.0) -> Scenario:
@@ -110,10 +120,12 @@ def test_infraction_penalty_arithmetic() -> None:
 
 
 # ---- replays -----------------------------------------------------------------------------------
-@pytest.mark.parametrize("scenario", [CROSSING, PEDESTRIAN], ids=lambda s: s.name)
+@pytest.mark.parametrize("scenario", [CROSSING, PEDESTRIAN, LEFT_TURN, STOPPED],
+                         ids=lambda s: s.name)
 def test_none_collides_and_full_does_not(scenario: Scenario) -> None:
-    alone, _ = replay(short(scenario), "none", 25, 0)
-    shared, _ = replay(short(scenario), "full", 25, 0)
+    cut = CUT.get(scenario.name, 9.0)
+    alone, _ = replay(short(scenario, cut), "none", 25, 0)
+    shared, _ = replay(short(scenario, cut), "full", 25, 0)
     assert any(c.vehicle == scenario.victim and c.partner == scenario.hazard
                for c in alone.collisions)
     assert shared.collisions == () and shared.min_gap > 0.5
@@ -135,3 +147,75 @@ def test_hazard_over_seeds(scenario: Scenario) -> None:
         shared, _ = replay(scenario, "full", 25, seed)
         assert alone.unsafe, (scenario.name, seed)
         assert not shared.unsafe, (scenario.name, seed)
+
+
+# ---- the new pre-crash scenarios ---------------------------------------------------------------
+def test_an_actor_can_start_inside_the_box_on_its_turn() -> None:
+    env = make_env(LEFT_TURN, 0)
+    t1 = env.actors["t1"]
+    assert t1.lane_index == ("o2", "ir2", 0) and t1.route_s() == pytest.approx(100.0)
+    inside = dataclasses.replace(LEFT_TURN, actors=tuple(
+        dataclasses.replace(a, s0=106.0) if a.name == "t1" else a for a in LEFT_TURN.actors))
+    t1 = make_env(inside, 0).actors["t1"]
+    assert t1.lane_index == ("ir2", "il3", 0) and t1.route_s() == pytest.approx(106.0, abs=0.01)
+
+
+def test_only_the_truck_ahead_knows_there_is_no_room_to_clear() -> None:
+    corpus, _ = default_context()
+    env = make_env(STOPPED, 0)
+    for _ in range(4):
+        env.step(None)
+    obs = observe(env, STOPPED, corpus)
+    views = {v: {str(f) for f in facts} for v, facts in obs.round.views}
+    assert "NoRoomToClear(v1)" in views["t1"] and "CanSee(t1, s1)" in views["t1"]
+    assert "NoRoomToClear(v1)" not in views["v1"] and "CanSee(v1, s1)" not in views["v1"]
+
+
+# ---- the replay command ------------------------------------------------------------------------
+def _cli() -> typer.Typer:
+    app = typer.Typer()
+
+    @app.callback()
+    def main() -> None:
+        """golsc-rules (the replay command alone)."""
+
+    register(app)
+    return app
+
+
+def test_replay_command_writes_records_and_rounds(tmp_path: Path) -> None:
+    res = CliRunner().invoke(_cli(), ["replay", "stopped_hidden", "--strategy", "none,full",
+                                      "--budget", "5,25", "--seeds", "1", "--duration", "11",
+                                      "--out", str(tmp_path), "--format", "json"])
+    assert res.exit_code == 0, res.output
+    records = json.loads(res.output)
+    assert [(r["strategy"], r["budget"]) for r in records] == [
+        ("none", 5), ("none", 25), ("full", 5), ("full", 25)]
+    files = sorted(p.name for p in (tmp_path / "records").iterdir())
+    assert files == ["stopped_hidden__full__k25__s0.json", "stopped_hidden__full__k5__s0.json",
+                     "stopped_hidden__none__k25__s0.json", "stopped_hidden__none__k5__s0.json"]
+    alone = json.loads((tmp_path / "records" / files[2]).read_text())
+    assert {"scenario", "strategy", "budget", "seed", "collisions", "vehicles"} <= set(alone)
+    assert alone["collisions"][0] | {"time": 0} == {"vehicle": "v1", "partner": "s1",
+                                                     "partner_type": "vehicle", "time": 0}
+    assert set(alone["vehicles"]["v1"]) >= {"rc", "ip", "ds", "ul_sr", "dl_sr", "bits"}
+    assert alone["vehicles"]["v1"]["ip"] == 0.6 and records[2]["collisions"] == []
+    rounds = sorted((tmp_path / "rounds" / "stopped_hidden__full__k5__s0").iterdir())
+    assert len(rounds) == records[2]["rounds"] == 22
+    corpus, _ = default_context()
+    rnd, diags = load_round(rounds[3], corpus.vocabulary)
+    assert rnd is not None and not diags and rnd.vehicles == ("v1", "t1")
+    # the same seed gives the same record, byte for byte
+    again = replay_command(["stopped_hidden"], ["none"], [25], 1, duration=11.0)
+    assert record_text(again[0]) == (tmp_path / "records" / files[2]).read_text()
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["nosuch"], "the scenarios are: crossing_occluded, pedestrian_truck, left_turn_truck"),
+    (["all", "--strategy", "bogus"], "the strategies are: semantic, uniform, premise"),
+    (["all", "--budget", "five"], "--budget takes non-negative integers"),
+])
+def test_replay_command_usage_errors(args: list[str], message: str) -> None:
+    res = CliRunner().invoke(_cli(), ["replay", *args])
+    assert res.exit_code == 2 and message in res.output and res.exception is not None
+    assert "Traceback" not in res.output

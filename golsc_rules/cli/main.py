@@ -318,7 +318,8 @@ def lint_rules() -> None:
 
 # Commands of the back-end layers, each module registering its commands on `app`.
 _COMMAND_MODULES = ("golsc_rules.cli.closure_cmd", "golsc_rules.cli.prove_cmd",
-                    "golsc_rules.cli.test_cmd", "golsc_rules.cli.comm_cmd")
+                    "golsc_rules.cli.test_cmd", "golsc_rules.cli.comm_cmd",
+                    "golsc_rules.cli.replay_cmd")
 
 
 def _register_commands() -> None:

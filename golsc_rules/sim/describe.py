@@ -3,7 +3,8 @@ writes its view in the corpus's structured English; its facts are what the Engli
 parses back from that text (the captioner and the logic encoder), so words and facts agree.
 
 Thresholds are the vocabulary's (`threshold` lines): Stopped < 0.1 m/s, Hazard: time to conflict
-< 4 s, Nearby < 30 m, ArrivedSameTime: arrival times within 1 s.
+< 4 s, Nearby < 30 m, ArrivedSameTime: arrival times within 1 s. NoRoomToClear: a stopped vehicle
+in the exit lane within the vehicle's length + 2 m beyond the box.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ FOLLOW_RANGE = 30.0  # [m] Following: directly behind within this distance
 BLIND_RANGE = 30.0  # [m] vocabulary: the last 100 ft before the crossing
 CROSS_VIEW = 30.0  # [m] vocabulary: view along each cross street < 100 ft
 OVER_LIMIT = 0.5  # [m/s] tolerance over the posted limit
+ROOM_MARGIN = 2.0  # [m] NoRoomToClear: room beyond the box a vehicle needs, over its length
 # Facts every vehicle states about itself that no scenario changes (views hold many facts that
 # do not matter to the hazard, as the corpus's hand-written rounds do).
 CONSTANT_NEGATIVES = ("EmergencyMode", "Backing", "Hydroplaning", "LowVisibility",
@@ -152,6 +154,20 @@ def in_path_of(b: Body, a: Body) -> bool:
     return bool(d.min() < (a.width + b.width) / 2 + 0.5) and ahead(a, b) > 0
 
 
+def blocks_exit(b: Body, a: Body) -> bool:
+    """b stands in a's exit lane so close beyond the box that a, entering now, would be left
+    stopped inside it (the vocabulary's NoRoomToClear): b stopped, its rear within a's length
+    plus ROOM_MARGIN of the exit, and a at the intersection (within ARRIVAL_RANGE)."""
+    if a.exit_start is None or a.stage != "approaching" or b.speed >= STOPPED or \
+            not b.is_vehicle or a.stop_s - a.route_s > ARRIVAL_RANGE:
+        return False
+    u = np.array([np.cos(a.exit_heading), np.sin(a.exit_heading)])
+    d = b.xy - np.asarray(a.exit_start)
+    lon, lat = float(d @ u), float(u[0] * d[1] - u[1] * d[0])
+    return abs(lat) < LANE_WIDTH / 2 and -b.length / 2 <= lon - b.length / 2 <= \
+        a.length + ROOM_MARGIN
+
+
 def arrival(a: Body, b: Body) -> str:
     """'same', 'before' (b before a), 'after' or '' for two vehicles near the intersection."""
     if b.stage == "inside" and a.stage == "approaching":
@@ -210,6 +226,8 @@ def pair_facts(a: Body, b: Body) -> list[Fact]:
         out.append(("Hazard", (x, y), False))
     if in_path_of(b, a):
         out.append(("InPathOf", (x, y), False))
+    if blocks_exit(b, a):
+        out.append(("NoRoomToClear", (y,), False))
     if same_lane(a, b) and 0 < ahead(a, b) < FOLLOW_RANGE:
         out += [("Following", (y, x), False), ("SameLane", (y, x), False),
                 ("SameLane", (x, y), False)]

@@ -7,7 +7,7 @@ advice and permissions and are not acted on):
 
 | duty (predicate of a held atom whose first argument is the vehicle) | action | speed cap |
 |---|---|---|
-| MustStop, MustYield, MustBackUp | stop | 0 at the stop point ahead, else at once |
+| MustStop, MustYield, MustBackUp, MustNotEnter | stop | 0 at the stop point ahead, else at once |
 | MustSlow, MustMoveOver, MustIncreaseHeadway | slow | SLOW_SPEED (4 m/s) |
 | MustDriveAtMost15mph | slow | 6.7 m/s |
 | MustDriveAtMost30mph | go | 13.4 m/s |
@@ -34,6 +34,7 @@ TABLE: dict[str, tuple[str, float | None]] = {
     "MustStop": ("stop", 0.0),
     "MustYield": ("stop", 0.0),
     "MustBackUp": ("stop", 0.0),
+    "MustNotEnter": ("stop", 0.0),  # RW-026: stay before the intersection's stop point
     "MustSlow": ("slow", SLOW_SPEED),
     "MustMoveOver": ("slow", SLOW_SPEED),
     "MustIncreaseHeadway": ("slow", SLOW_SPEED),

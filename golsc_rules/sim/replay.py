@@ -98,7 +98,8 @@ class RunResult:
                                               "ds": round(v.metrics.ds, 4), "ul_sr": v.ul_sr,
                                               "dl_sr": v.dl_sr, "bits": v.bits}
                              for v in self.vehicles},
-                "min_gap": round(self.min_gap, 3), "rounds": self.rounds,
+                "min_gap": round(self.min_gap, 3) if np.isfinite(self.min_gap) else None,
+                "rounds": self.rounds,
                 "sim_time": self.sim_time}
 
 

@@ -19,6 +19,7 @@ from golsc_rules.sim.world import (
     Scenario,
     SceneEnv,
     crosswalk_polygon,
+    route_lane,
     route_progress,
 )
 
@@ -51,6 +52,8 @@ class Body:
     in_crosswalk: bool
     walking: bool
     crashed: bool
+    exit_start: tuple[float, float] | None = None  # [m] where its route's exit lane begins
+    exit_heading: float = 0.0  # [rad] the exit lane's direction (exit lanes are straight)
 
     @property
     def xy(self) -> np.ndarray:
@@ -108,11 +111,16 @@ def body_of(env: SceneEnv, scenario: Scenario, name: str) -> Body:
                   width=float(obj.WIDTH), controlled=actor.controlled, in_crosswalk=in_cw,
                   crashed=bool(obj.crashed))
     if planned:
-        s = route_progress(net, planned, obj.lane_index, obj.position)
+        lane = route_lane(obj)
+        s = route_progress(net, planned, lane, obj.position)
         stop = scenario.layout.stop_s(actor.arm)
-        return Body(**common, stage=_stage(planned, obj.lane_index), arm=actor.arm,
-                    turn=actor.turn, lane=obj.lane_index, route_s=s, stop_s=stop,
-                    path=tuple(_path(net, planned, s)), walking=False)
+        out = net.get_lane(planned[-1])
+        start = out.position(0.0, 0)
+        return Body(**common, stage=_stage(planned, lane), arm=actor.arm,
+                    turn=actor.turn, lane=lane, route_s=s, stop_s=stop,
+                    path=tuple(_path(net, planned, s)), walking=False,
+                    exit_start=(float(start[0]), float(start[1])),
+                    exit_heading=float(out.heading_at(0.0)))
     if isinstance(obj, Pedestrian):
         walking = obj.speed > 0.1 or (obj.clock < obj.walk_after)
         left = max(obj.walk_distance - obj.walked, 0.0)

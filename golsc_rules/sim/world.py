@@ -131,8 +131,9 @@ def crosswalk_polygon(arm: int, layout: Layout) -> np.ndarray:
 # ---- the actors ---------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class Actor:
-    """One road user of a scenario. Vehicles drive a route from `s0` [m] along its first lane;
-    pedestrians walk from `start` along `heading`; parked trucks and stalled cars stand still."""
+    """One road user of a scenario. Vehicles drive a route from `s0` [m] along it (past the
+    first lane: already in the box); pedestrians walk from `start` along `heading`; parked
+    trucks and stalled cars stand still."""
 
     name: str
     kind: str  # car, truck, parked_truck, stalled_car, pedestrian
@@ -140,7 +141,7 @@ class Actor:
     arm: int = 0
     lane: int = 0
     turn: str = "straight"
-    s0: float = 0.0  # [m] along the first lane of the route
+    s0: float = 0.0  # [m] along the route (past its first lane: already in the box)
     speed: float = 0.0  # [m/s] initial speed
     cruise: float = 8.0  # [m/s] the speed it keeps when nothing restricts it
     start: tuple[float, float] = (0.0, 0.0)  # [m] pedestrians, parked and stalled vehicles
@@ -194,9 +195,10 @@ class RoutedVehicle(ControlledVehicle):
     STOP_MARGIN = 0.5  # [m] the front bumper stops this far before the stop point
 
     def __init__(self, road: Road, position: Any, heading: float = 0, speed: float = 0,
-                 route: list[LaneIndex] | None = None, cruise: float = 8.0) -> None:
+                 route: list[LaneIndex] | None = None, cruise: float = 8.0,
+                 planned: tuple[LaneIndex, ...] | None = None) -> None:
         super().__init__(road, position, heading, speed, route=route, target_speed=speed)
-        self.planned: tuple[LaneIndex, ...] = tuple(route or ())
+        self.planned: tuple[LaneIndex, ...] = planned or tuple(route or ())
         self.cruise = cruise
         self.speed_cap = cruise  # [m/s] set by the policy
         self.stop_s: float | None = None  # [m] along the route: stop the front there (policy)
@@ -204,14 +206,16 @@ class RoutedVehicle(ControlledVehicle):
 
     def route_s(self) -> float:
         """[m] travelled along the planned route (lanes left behind, then the current one)."""
-        return route_progress(self.road.network, self.planned, self.lane_index, self.position)
+        return route_progress(self.road.network, self.planned, route_lane(self), self.position)
 
     def act(self, action: dict | str | None = None) -> None:
         target = self.speed_cap
         if self.stop_s is not None:
             front = self.route_s() + self.LENGTH / 2
             gap = max(self.stop_s - self.STOP_MARGIN - front, 0.0)
-            target = min(target, float(np.sqrt(2 * self.COMFORT_BRAKE * gap)))
+            # the P-law lags the profile v = sqrt(2 a d) by a / KP_A: lead it by that much
+            profile = np.sqrt(2 * self.COMFORT_BRAKE * gap) - self.COMFORT_BRAKE / self.KP_A
+            target = min(target, max(float(profile), 0.0))
         self.target_speed = target
         super().act(action)
 
@@ -293,6 +297,17 @@ class Pedestrian(Vehicle):
             self.walked += self.speed * dt
         self.clock += dt
         super().step(dt)
+
+
+def route_lane(obj: RoadObject) -> LaneIndex:
+    """The lane of its route a vehicle is on. Where lanes meet (a box entry, a fork) the
+    closest lane can be another connector for a frame; the lane it steers for is then used."""
+    planned = {idx[:2] for idx in getattr(obj, "planned", ())}
+    lane: LaneIndex = obj.lane_index
+    target = getattr(obj, "target_lane_index", None)
+    if lane[:2] not in planned and target is not None and target[:2] in planned:
+        return tuple(target)  # type: ignore[return-value]
+    return lane
 
 
 def route_progress(net: RoadNetwork, route: tuple[LaneIndex, ...], lane_index: LaneIndex,
@@ -424,20 +439,35 @@ def _place(road: SimRoad, layout: Layout, actor: Actor, rng: np.random.Generator
         road.vehicles.append(car)
         return car
     route = route_for(layout, actor.arm, actor.lane, actor.turn)
-    lane: AbstractLane = road.network.get_lane(route[0])
-    s = actor.s0 + noise
+    first, s = route_start(road.network, route, actor.s0 + noise)
+    lane: AbstractLane = road.network.get_lane(route[first])
     pos, heading = lane.position(s, 0), lane.heading_at(s)
+    rest = list(route[first:])  # highway-env consumes the route; `planned` keeps all of it
     vehicle: Vehicle
     if actor.controlled:
         cls = ConnectedTruck if actor.kind == "truck" else RoutedVehicle
-        vehicle = cls(road, pos, heading, actor.speed, list(route), actor.cruise)
+        vehicle = cls(road, pos, heading, actor.speed, rest, actor.cruise, route)
     else:
         bg = Truck if actor.kind == "truck" else BackgroundCar
         vehicle = bg(road, pos, heading, actor.speed, target_speed=actor.cruise,
-                     route=list(route), enable_lane_change=False)
+                     route=rest, enable_lane_change=False)
         vehicle.planned = route  # type: ignore[attr-defined]
+    # at a lane's end or in the box the closest lane can be another connector: pin the lane
+    vehicle.lane_index, vehicle.lane = route[first], lane
+    if isinstance(vehicle, ControlledVehicle):
+        vehicle.target_lane_index = route[first]
     road.vehicles.append(vehicle)
     return vehicle
+
+
+def route_start(net: RoadNetwork, route: tuple[LaneIndex, ...], s: float) -> tuple[int, float]:
+    """The route lane holding route position `s` [m] (its index), and `s` [m] along it."""
+    for i, idx in enumerate(route[:-1]):
+        length = net.get_lane(idx).length
+        if s <= length:
+            return i, s
+        s -= length
+    return len(route) - 1, s
 
 
 def make_env(scenario: Scenario, seed: int, render: bool = False) -> SceneEnv:

@@ -2,8 +2,14 @@
 
 from __future__ import annotations
 
-from golsc_rules.sim.scenarios import crossing_occluded, pedestrian_truck
+from golsc_rules.sim.scenarios import (
+    crossing_occluded,
+    left_turn_truck,
+    pedestrian_truck,
+    stopped_hidden,
+)
 from golsc_rules.sim.world import Scenario
 
 SCENARIOS: dict[str, Scenario] = {m.SCENARIO.name: m.SCENARIO
-                                  for m in (crossing_occluded, pedestrian_truck)}
+                                  for m in (crossing_occluded, pedestrian_truck, left_turn_truck,
+                                            stopped_hidden)}
