@@ -56,10 +56,10 @@ def run_random_scenes(bundled, seed: int, count: int) -> tuple[int, int, int]:
     return derived, blocked - derived, negative
 
 
-def test_bundled_corpus_on_250_random_scenes(bundled):
-    derived, blocked, negative = run_random_scenes(bundled, 20240601, 250)
+def test_bundled_corpus_on_150_random_scenes(bundled):
+    derived, blocked, negative = run_random_scenes(bundled, 20240601, 150)
     # the scenes exercise chains, exceptions that hold and reported-false facts
-    assert derived > 500 and blocked > 500 and negative > 150
+    assert derived > 300 and blocked > 300 and negative > 90
 
 
 @pytest.mark.slow
@@ -68,13 +68,23 @@ def test_bundled_corpus_on_3000_random_scenes(bundled):
     assert derived > 6000
 
 
-def test_bundled_regression_case_scenes(bundled):
+def _case_scenes_agree(bundled, every: int) -> None:  # type: ignore[no-untyped-def]
     corpus, engine = bundled
     cases, _ = load_cases([corpus_dir() / "tests"], corpus.vocabulary, corpus.english,
                           {r.id for r in corpus.rules})
-    if not cases:
-        pytest.skip("no corpus regression cases")
-    assert sum(agree(corpus.vocabulary, engine, c.scene) for c in cases) > len(cases) // 2
+    assert len(cases) > 500
+    chosen = cases[::every]
+    assert sum(agree(corpus.vocabulary, engine, c.scene) for c in chosen) > len(chosen) // 2
+
+
+def test_a_third_of_the_regression_case_scenes(bundled):
+    """Every third case of the suite, in file order (all of them behind `slow`)."""
+    _case_scenes_agree(bundled, 3)
+
+
+@pytest.mark.slow
+def test_bundled_regression_case_scenes(bundled):
+    _case_scenes_agree(bundled, 1)
 
 
 def test_generated_workload_agrees():

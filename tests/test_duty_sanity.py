@@ -29,10 +29,18 @@ STATED_CASE = {"RW-003": "NotSlowingFor"}
 YIELDS = ("MustYield", "ShouldYield")
 
 
+_LOADED: dict[int, tuple[Corpus, list[Case]]] = {}
+
+
 def _suite(corpus: Corpus) -> list[Case]:
+    """The suite's cases, loaded once per corpus object (the bundled one is shared)."""
+    found = _LOADED.get(id(corpus))
+    if found is not None and found[0] is corpus:
+        return found[1]
     cases, diags = load_cases(sorted((corpus_dir() / "tests").glob("*.tests")), corpus.vocabulary,
                               corpus.english, {r.id for r in corpus.rules})
     assert not diags, [str(d) for d in diags]
+    _LOADED[id(corpus)] = (corpus, cases)
     return cases
 
 

@@ -149,6 +149,21 @@ def test_hazard_over_seeds(scenario: Scenario) -> None:
         assert not shared.unsafe, (scenario.name, seed)
 
 
+@pytest.mark.slow
+@pytest.mark.parametrize("scenario", list(SCENARIOS.values()), ids=lambda s: s.name)
+def test_semantic_selection_keeps_every_vehicle_safe(scenario: Scenario) -> None:
+    """The paper's claim, end to end: under k = 25 the semantic encoder avoids every collision
+    that full information avoids, with the issue's selection rates (uplink >= 95%, downlink
+    >= 98%, each vehicle's mean over the run)."""
+    for seed in range(2):
+        result, _ = replay(scenario, "semantic", 25, seed)
+        assert not result.collisions and not result.unsafe, (scenario.name, seed)
+        up = [v.ul_sr for v in result.vehicles if v.ul_sr is not None]
+        down = [v.dl_sr for v in result.vehicles if v.dl_sr is not None]
+        assert up and min(up) >= 0.95, (scenario.name, seed, up)
+        assert down and min(down) >= 0.98, (scenario.name, seed, down)
+
+
 # ---- the new pre-crash scenarios ---------------------------------------------------------------
 def test_an_actor_can_start_inside_the_box_on_its_turn() -> None:
     env = make_env(LEFT_TURN, 0)

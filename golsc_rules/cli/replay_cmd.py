@@ -14,11 +14,11 @@ from typing import TYPE_CHECKING, Annotated, Any, Optional
 import typer
 
 from golsc_rules.cli.common import EXIT_USAGE
+from golsc_rules.comm import STRATEGIES
 
 if TYPE_CHECKING:
     from golsc_rules.sim.world import Scenario
 
-STRATEGIES = ("semantic", "uniform", "premise", "full", "none")  # comm.encoder.STRATEGIES
 BUDGET_FREE = ("full", "none")  # strategies whose messages do not depend on k: run once per seed
 
 

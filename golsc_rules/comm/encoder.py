@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from golsc_rules.comm import STRATEGIES
 from golsc_rules.comm.message import Code, atom_text, sort_key
 from golsc_rules.inductive.hypotheses import RuleModel, subject_entities
 from golsc_rules.inductive.model import Evidence, Prior, RuleScore, WmcCache, rule_activation, score_rule
@@ -36,7 +37,6 @@ from golsc_rules.inductive.support import DialsNotConverged
 from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary
 from golsc_rules.ir.vocabulary import Vocabulary
 
-STRATEGIES = ("semantic", "uniform", "premise", "full", "none")
 OBJECTIVES = ("distortion", "shortfall", "gamma-s")
 FAMILIES = ("activation", "generalization")
 PRIORS = ("symmetric", "calibrated")
