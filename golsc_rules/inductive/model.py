@@ -208,6 +208,20 @@ def rule_activation(model: RuleModel, evidence: Evidence, prior: Prior,
     if not _first_order(lang, entities, m1, m2, duo):
         return score_rule(model, evidence, prior, subjects, cache).activation
     table = cache.first_order(model, prior)
+    if lang.pair and lang.T <= MASK_BITS:
+        f, v = _pair_cells(subjects, entities, m1, m2, duo)
+        pairs, inverse = np.unique(np.stack([f.ravel(), v.ravel()], axis=1), axis=0,
+                                   return_inverse=True)
+        found = np.array([table[c] if c in table else table.add(c)
+                          for c in map(tuple, pairs.tolist())], dtype=float)
+        p = np.clip(found[inverse.ravel()].reshape(f.shape), 0.0, 1.0)
+        with np.errstate(divide="ignore"):  # p = 1: log(0) = -inf
+            terms = np.log1p(-p)
+        own = [entities.index(x) for x in subjects]
+        terms[np.arange(len(subjects)), own] = 0.0  # no pair (s, s)
+        # summed in the order of the pairs (cumsum is sequential), as `_activation` does
+        total = np.cumsum(terms, axis=1)[:, -1] if len(entities) else np.zeros(len(subjects))
+        return 0.0 - np.expm1(total)
     none = (0, 0)
     keys: list[tuple[str, ...]] = []
     cells: list[tuple[int, int]] = []
@@ -228,6 +242,27 @@ def rule_activation(model: RuleModel, evidence: Evidence, prior: Prior,
 
 
 Masks = dict[str, tuple[int, int]]
+MASK_BITS = 62  # [slots] languages up to this size keep their cubes' masks in int64 arrays
+
+
+def _pair_cells(rows: Sequence[str], cols: Sequence[str], m1: Masks, m2: Masks,
+                duo: dict[tuple[str, str], tuple[int, int]]) -> tuple[np.ndarray, np.ndarray]:
+    """The masks (fixed slots, true slots) of the cube of every pair (row, col), as int64
+    matrices: the first place's literals | the second place's | the pair's own."""
+    r = {x: i for i, x in enumerate(rows)}
+    c = {x: j for j, x in enumerate(cols)}
+    f1 = np.array([m1.get(x, (0, 0))[0] for x in rows], dtype=np.int64)
+    v1 = np.array([m1.get(x, (0, 0))[1] for x in rows], dtype=np.int64)
+    f2 = np.array([m2.get(x, (0, 0))[0] for x in cols], dtype=np.int64)
+    v2 = np.array([m2.get(x, (0, 0))[1] for x in cols], dtype=np.int64)
+    f = f1[:, None] | f2[None, :]
+    v = v1[:, None] | v2[None, :]
+    for (a, b), (fd, vd) in duo.items():
+        i, j = r.get(a), c.get(b)
+        if i is not None and j is not None:
+            f[i, j] |= fd
+            v[i, j] |= vd
+    return f, v
 
 
 def observations(lang: Language, entities: Sequence[str], values: Values
@@ -239,6 +274,18 @@ def observations(lang: Language, entities: Sequence[str], values: Values
     m1, m2, duo = _observation_masks(lang, values)
     none = (0, 0)
     keys: tuple[tuple[str, ...], ...]
+    if lang.pair and lang.T <= MASK_BITS and len(entities) >= 2:
+        keys = tuple(itertools.permutations(entities, 2))
+        f, v = _pair_cells(entities, entities, m1, m2, duo)
+        off = ~np.eye(len(entities), dtype=bool)  # row-major without the diagonal: the keys
+        pairs, first, inverse = np.unique(np.stack([f[off], v[off]], axis=1), axis=0,
+                                          return_index=True, return_inverse=True)
+        order = np.argsort(first, kind="stable")  # distinct cubes in order of first appearance
+        rank = np.empty(len(order), dtype=np.intp)
+        rank[order] = np.arange(len(order))
+        which = rank[inverse.ravel()]
+        mult = np.bincount(which, minlength=len(order)).astype(float)
+        return keys, tuple(cube_of(*map(int, pairs[i])) for i in order), mult, which
     if lang.pair:
         keys = tuple(itertools.permutations(entities, 2))
         cells = []
