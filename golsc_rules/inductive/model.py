@@ -280,12 +280,12 @@ def observations(lang: Language, entities: Sequence[str], values: Values
         off = ~np.eye(len(entities), dtype=bool)  # row-major without the diagonal: the keys
         pairs, first, inverse = np.unique(np.stack([f[off], v[off]], axis=1), axis=0,
                                           return_index=True, return_inverse=True)
-        order = np.argsort(first, kind="stable")  # distinct cubes in order of first appearance
-        rank = np.empty(len(order), dtype=np.intp)
-        rank[order] = np.arange(len(order))
+        seq = np.argsort(first, kind="stable")  # distinct cubes in order of first appearance
+        rank = np.empty(len(seq), dtype=np.intp)
+        rank[seq] = np.arange(len(seq))
         which = rank[inverse.ravel()]
-        mult = np.bincount(which, minlength=len(order)).astype(float)
-        return keys, tuple(cube_of(*map(int, pairs[i])) for i in order), mult, which
+        mult = np.bincount(which, minlength=len(seq)).astype(float)
+        return keys, tuple(cube_of(*map(int, pairs[i])) for i in seq), mult, which
     if lang.pair:
         keys = tuple(itertools.permutations(entities, 2))
         cells = []
