@@ -15,7 +15,7 @@ from golsc_rules.sim.scenarios import SCENARIOS
 
 HERE = Path(__file__).parent
 AT = {"crossing_occluded": 4.0, "pedestrian_truck": 4.5, "left_turn_truck": 5.5,
-      "stopped_hidden": 4.5}  # [s] a moment before each hazard is revealed
+      "stopped_hidden": 4.5, "all_way_stop": 6.5}  # [s] a moment before each hazard
 DEFAULT_AT = 4.0  # [s]
 
 

@@ -10,7 +10,6 @@ from typing import Annotated, Optional
 import typer
 
 from golsc_rules.cli.common import (
-    EXIT_FINDINGS,
     EXIT_USAGE,
     RulesOpt,
     VocabOpt,
@@ -46,7 +45,7 @@ def closure(facts: Annotated[Path, typer.Option("--facts", help="A scene file (J
         engine = compile_program(corpus)
     except GolscError as exc:
         print_diagnostics(exc.diagnostics)
-        raise typer.Exit(EXIT_FINDINGS) from None
+        raise typer.Exit(EXIT_USAGE) from None  # the rules cannot be used: bad input
     derivations = engine.closure(scene).derivations()
     if output_format is ClosureFormat.json:
         typer.echo(json.dumps([_json(engine, d) for d in derivations], indent=2))
@@ -83,5 +82,5 @@ def export(to: Annotated[str, typer.Option(
         text = EXPORTERS[to](corpus, scene)
     except GolscError as exc:
         print_diagnostics(exc.diagnostics)
-        raise typer.Exit(EXIT_FINDINGS) from None
+        raise typer.Exit(EXIT_USAGE) from None  # the vocabulary cannot be exported: bad input
     typer.echo(text, nl=False)

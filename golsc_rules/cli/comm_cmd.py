@@ -15,7 +15,9 @@ from golsc_rules.cli.common import (
     VocabOpt,
     load_corpus_or_exit,
     load_round_or_exit,
+    print_diagnostics,
 )
+from golsc_rules.errors import GolscError
 
 
 class Fmt(str, Enum):
@@ -225,7 +227,12 @@ def calibrate(round_files: Annotated[list[Path], typer.Argument(help="Recorded r
     corpus = load_corpus_or_exit(rules, vocab)
     paths = sorted(round_files)
     rounds = [load_round_or_exit(p, corpus) for p in paths]
-    rates = base_rates(compile_program(corpus), corpus.vocabulary, rounds)
+    try:
+        program = compile_program(corpus)
+    except GolscError as exc:  # unstratified rules: bad input
+        print_diagnostics(exc.diagnostics)
+        raise typer.Exit(EXIT_USAGE) from None
+    rates = base_rates(program, corpus.vocabulary, rounds)
     text = json.dumps(priors_json(rates, paths, Prior()), indent=2) + "\n"
     tmp = output.with_name(output.name + ".tmp")
     try:

@@ -9,12 +9,14 @@ from typing import TYPE_CHECKING, Annotated, Optional, TypeVar
 
 import typer
 
-from golsc_rules.errors import Diagnostic, GolscError, Severity
+from golsc_rules.errors import Diagnostic, GolscError, Severity, error
 
 if TYPE_CHECKING:
     from golsc_rules.ir.corpus import Corpus
     from golsc_rules.ir.rounds import Round
     from golsc_rules.ir.scene import Scene
+    from golsc_rules.ir.vocabulary import Vocabulary
+    from golsc_rules.syntax.english import EnglishGrammar
     from golsc_rules.syntax.source import Source
 
 EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
@@ -59,8 +61,10 @@ def print_diagnostics(diags: list[Diagnostic], corpus: Corpus | None = None,
 
 
 def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]],
-                        tolerated: Collection[str] = (), code: int = EXIT_FINDINGS) -> Corpus:
-    """The corpus, or exit: 2 for unreadable paths; `code` for errors in the rules, shown."""
+                        tolerated: Collection[str] = ()) -> Corpus:
+    """The corpus, or exit 2 (bad input, docs/cli.md) for unreadable paths and for errors in
+    the rules or the vocabulary, shown with their source lines. Only `lint` reports such
+    errors as findings; for every other command the corpus is an input it cannot use."""
     from golsc_rules.ir.corpus import load_corpus
 
     try:
@@ -74,8 +78,38 @@ def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]]
         typer.echo(f"error: the rules have {n} error{'s' if n != 1 else ''} "
                    "(`golsc-rules lint` checks them):", err=True)
         print_diagnostics(errors, corpus)
-        raise typer.Exit(code)
+        raise typer.Exit(EXIT_USAGE)
     return corpus
+
+
+def load_vocabulary_or_exit(vocab: Optional[list[Path]]) -> tuple[Vocabulary, EnglishGrammar]:
+    """The vocabulary files given (default: the bundled ones) and their English grammar, or
+    exit 2 with the vocabulary's errors: for commands that need no rules (`facts`)."""
+    from golsc_rules.ir.corpus import display_path, find_files
+    from golsc_rules.ir.vocabulary import build_vocabulary
+    from golsc_rules.resources import corpus_dir
+    from golsc_rules.syntax.english import build_english
+
+    missing = [p for p in vocab or [] if not p.exists()]
+    files = find_files(vocab or [corpus_dir()], ".vocab")
+    if missing or not files:
+        print_diagnostics([error("E110", f"no such file or folder: {p}", None, "check the path")
+                           for p in missing] or
+                          [error("E110", "no .vocab files found in "
+                                 f"{', '.join(map(str, vocab or []))}", None,
+                                 "pass vocabulary files or a folder that holds some")])
+        raise typer.Exit(EXIT_USAGE)
+    vocabulary, diags = build_vocabulary(files, {p: display_path(p) for p in files})
+    errors = [d for d in diags if d.severity == Severity.ERROR]
+    try:
+        english = build_english(vocabulary)
+    except GolscError as exc:
+        errors += exc.diagnostics
+    if errors:
+        typer.echo("error: the vocabulary has errors (`golsc-rules lint` checks it):", err=True)
+        print_diagnostics(errors)
+        raise typer.Exit(EXIT_USAGE)
+    return vocabulary, english
 
 
 def load_scene_or_exit(path: Path, corpus: Corpus) -> Scene:

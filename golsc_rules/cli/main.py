@@ -13,7 +13,8 @@ import typer
 
 from golsc_rules import __version__
 from golsc_rules.cli.common import EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE, source_lookup
-from golsc_rules.errors import GolscError, Severity
+from golsc_rules.errors import GolscError
+from golsc_rules.ir.corpus import Corpus
 from golsc_rules.lint import render as lint_render
 from golsc_rules.lint.registry import unknown_selectors
 from golsc_rules.lint.runner import lint as run_lint
@@ -171,19 +172,10 @@ def _usage(message: str):  # type: ignore[no-untyped-def]
     return error("E110", message, None, "check the path")
 
 
-def _load_checked(paths: Optional[list[Path]], vocab: Optional[list[Path]]):  # type: ignore[no-untyped-def]
-    from golsc_rules.ir.corpus import load_corpus
-    try:
-        corpus, diags = load_corpus(paths, vocab)
-    except GolscError as exc:
-        _fail(exc)
-    errors = [d for d in diags if d.severity == Severity.ERROR]
-    if errors:
-        typer.echo(f"error: the corpus has {len(errors)} errors; run `golsc-rules lint` to see "
-                   "them", err=True)
-        if not corpus.rules:
-            raise typer.Exit(EXIT_FINDINGS)
-    return corpus
+def _load_checked(paths: Optional[list[Path]], vocab: Optional[list[Path]]) -> Corpus:
+    """The corpus, or exit 2 with its errors: `show` and `list` read it, they do not lint it."""
+    from golsc_rules.cli.common import load_corpus_or_exit
+    return load_corpus_or_exit(paths, vocab)
 
 
 @app.command()
@@ -271,8 +263,10 @@ def facts(file: Annotated[Path, typer.Argument(help="A scene description: Englis
           as_: Annotated[RuleForm, typer.Option("--as", help="How to print the facts.")]
           = RuleForm.fol,
           vocab: VocabOpt = None) -> None:
-    """Parse a scene description into its ground facts (checked against the vocabulary)."""
-    from golsc_rules.ir.corpus import display_path, load_corpus
+    """Parse a scene description into its ground facts (checked against the vocabulary).
+    Exit 1 when the description has errors, 2 when it or the vocabulary cannot be read."""
+    from golsc_rules.cli.common import load_vocabulary_or_exit
+    from golsc_rules.ir.corpus import display_path
     from golsc_rules.ir.facts import from_english, from_fol
     from golsc_rules.lint.render import render_text
     from golsc_rules.render.english import condition_text
@@ -280,15 +274,17 @@ def facts(file: Annotated[Path, typer.Argument(help="A scene description: Englis
     from golsc_rules.syntax.fol import parse_literals
     from golsc_rules.syntax.source import read_source
 
-    src = None
+    vocabulary, english = load_vocabulary_or_exit(vocab)
     try:
-        corpus, _ = load_corpus(None, vocab)
         src = read_source(file, display_path(file))
-        if syntax is FactSyntax.english and corpus.english is not None:
-            lits, diags = from_english(parse_english_facts(corpus.english, corpus.vocabulary, src),
-                                       corpus.vocabulary)
+    except GolscError as exc:  # unreadable: bad input, not a finding about the scene
+        typer.echo(render_text(exc.diagnostics, lambda p: None), err=True)
+        raise typer.Exit(EXIT_USAGE) from None
+    try:
+        if syntax is FactSyntax.english:
+            lits, diags = from_english(parse_english_facts(english, vocabulary, src), vocabulary)
         else:
-            lits, diags = from_fol(parse_literals(src), corpus.vocabulary)
+            lits, diags = from_fol(parse_literals(src), vocabulary)
     except GolscError as exc:
         typer.echo(render_text(exc.diagnostics, lambda p: src), err=True)
         raise typer.Exit(EXIT_FINDINGS) from None
@@ -302,7 +298,7 @@ def facts(file: Annotated[Path, typer.Argument(help="A scene description: Englis
         for x in lits:
             node = F.Modal(x.modality, x.atom) if x.modality else (
                 F.Not(x.atom) if x.negated else x.atom)
-            typer.echo(condition_text(corpus.vocabulary, node) + ".")
+            typer.echo(condition_text(vocabulary, node) + ".")
     else:
         for x in lits:
             typer.echo(str(x))

@@ -6,6 +6,7 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import json
+import math
 from enum import Enum
 from pathlib import Path
 from typing import Annotated
@@ -45,25 +46,38 @@ def prove(goal: Annotated[str | None, typer.Argument(
           facts: Annotated[Path | None, typer.Option(
               "--facts", help="A scene file (JSON): prove GOAL in it instead of checking the "
               "corpus.", show_default=False)] = None,
-          timeout: Annotated[float, typer.Option(
-              "--timeout", help="Seconds per solver call.")] = 10.0,
+          timeout: Annotated[float | None, typer.Option(
+              "--timeout", help="Seconds per solver call (default 10; none with --rlimit "
+              "alone).", show_default=False)] = None,
+          rlimit: Annotated[int | None, typer.Option(
+              "--rlimit", help="Z3's resource limit per solver call: a budget that gives the "
+              "same verdicts on every run and machine (docs/prove.md).",
+              show_default=False)] = None,
           bound: Annotated[int, typer.Option(
               "--bound", help="Entities in the bounded (ground) encoding.")] = 4,
           output_format: Annotated[ProveFormat, typer.Option(
               "--format", help="Output format.")] = ProveFormat.text,
           rules: RulesOpt = None, vocab: VocabOpt = None) -> None:
     """Check the corpus with Z3. Exit 0 when every check passes, 1 on findings or unknowns."""
-    if timeout <= 0 or bound < 1:
-        _usage("--timeout must be positive and --bound at least 1")
+    if (timeout is not None and timeout <= 0) or bound < 1 or \
+            (rlimit is not None and rlimit < 1):
+        _usage("--timeout must be positive, --rlimit and --bound at least 1")
+    from golsc_rules.logic.solver import DEFAULT_TIMEOUT
+
+    if timeout is None:  # a wall clock next to --rlimit would make verdicts vary again
+        timeout = DEFAULT_TIMEOUT if rlimit is None else math.inf
     corpus = load_corpus_or_exit(rules, vocab, _TOLERATED)
     if facts is not None:
+        if rlimit is not None:
+            _usage("--rlimit is for the corpus checks; use --timeout with --facts")
         raise typer.Exit(_goal(corpus, facts, goal, output_format.value, timeout))
     if goal is not None:
         _usage(f"unexpected argument {goal!r}: a goal needs --facts SCENE.json")
     from golsc_rules.logic.checks import run_checks
     from golsc_rules.logic.context import Options
 
-    report = run_checks(corpus, _checks(check), Options(timeout=timeout, bound=bound))
+    options = Options(timeout=timeout, bound=bound, rlimit=rlimit or 0)
+    report = run_checks(corpus, _checks(check), options)
     if output_format is ProveFormat.json:
         typer.echo(json.dumps(report.to_json(), indent=2))
     else:

@@ -42,7 +42,7 @@ def _bad_input(diags: list[Diagnostic]) -> None:
 def _engine(rules: list[Path] | None, vocab: list[Path] | None):  # type: ignore[no-untyped-def]
     from golsc_rules.closure import compile_program
 
-    corpus = load_corpus_or_exit(rules, vocab, code=EXIT_USAGE)
+    corpus = load_corpus_or_exit(rules, vocab)
     try:
         return corpus, compile_program(corpus)
     except GolscError as exc:

@@ -20,9 +20,15 @@ from golsc_rules.errors import Diagnostic, Span, error
 from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.formula import Atom
 from golsc_rules.ir.scene import (
+    Keys,
     _locate,
     _parse_fact,
     check_entities,
+    duplicate_keys,
+    first_char,
+    key_at,
+    key_span,
+    object_keys,
     read_source_file,
     sort_facts,
     validate_facts,
@@ -167,9 +173,6 @@ def _text(atom: Atom) -> str:
 
 
 # ---- parsing -----------------------------------------------------------------------------------
-Keys = dict[tuple[str, ...], list[tuple[str, int]]]
-
-
 def parse_round(src: Source, vocab: Vocabulary) -> tuple[Round | None, list[Diagnostic]]:
     """Validate a round: JSON shape, entities, view owners, each view's facts (as a scene's),
     the roadside unit's facts; record the disagreements between the sources."""
@@ -178,17 +181,17 @@ def parse_round(src: Source, vocab: Vocabulary) -> tuple[Round | None, list[Diag
     except json.JSONDecodeError as exc:
         return None, [error("E130", f"malformed JSON: {exc.msg}", src.span(exc.pos, exc.pos + 1),
                             f"a round is {SHAPE}")]
-    keys = _object_keys(src.text)
+    keys = object_keys(src.text)
     diags, readable = _check_shape(src, keys, data)
     if not readable or not isinstance(data, dict):
         return None, diags
-    entities, d = check_entities(src, vocab, data["entities"], _key_at(keys, (), "entities"))
-    diags += d + _duplicates(src, keys, ("entities",), "entity")
+    entities, d = check_entities(src, vocab, data["entities"], key_at(keys, (), "entities"))
+    diags += d + duplicate_keys(src, keys, ("entities",), "entity")
     all_sorts = sort_facts(vocab, entities)
     views: list[tuple[str, tuple[GroundLiteral, ...]]] = []
-    diags += _duplicates(src, keys, ("views",), "view")
+    diags += duplicate_keys(src, keys, ("views",), "view")
     for owner, items in data["views"].items():
-        at = _key_at(keys, ("views",), owner, -1)  # JSON keeps the last of a duplicate
+        at = key_at(keys, ("views",), owner, -1)  # JSON keeps the last of a duplicate
         span = src.span(at, at + len(owner) + 2)
         diags += _check_owner(vocab, owner, data["entities"], entities, span)
         where = f"the view of {owner}"
@@ -198,7 +201,7 @@ def parse_round(src: Source, vocab: Vocabulary) -> tuple[Round | None, list[Diag
     rsu: tuple[GroundLiteral, ...] = ()
     if isinstance(data.get("rsu"), list):
         where = "the roadside unit's facts"
-        rsu, d = _facts(src, vocab, data["rsu"], _key_span(src, keys, (), "rsu"), where)
+        rsu, d = _facts(src, vocab, data["rsu"], key_span(src, keys, (), "rsu"), where)
         diags += d + _validate(vocab, entities, all_sorts, rsu, where)
     if diags:
         return None, diags
@@ -220,8 +223,8 @@ def _check_shape(src: Source, keys: Keys, data: object) -> tuple[list[Diagnostic
     """E150 for what is not a round's shape, E153 for a round without views; and whether the
     round can be read on (an object with an "entities" object and a non-empty "views" one)."""
     if not isinstance(data, dict):
-        return [error("E150", "a round must be a JSON object", _first(src), f"write {SHAPE}")], \
-            False
+        return [error("E150", "a round must be a JSON object", first_char(src),
+                      f"write {SHAPE}")], False
     out = []
     for key in data:
         if key not in KEYS:
@@ -229,20 +232,20 @@ def _check_shape(src: Source, keys: Keys, data: object) -> tuple[list[Diagnostic
                     'perceives it, or in "rsu"') if key == "facts" else \
                 f"the keys of a round are {', '.join(KEYS)}"
             out.append(error("E150", f"unknown key {key!r} in a round",
-                             _key_span(src, keys, (), key), hint))
+                             key_span(src, keys, (), key), hint))
     readable = True
     for key, kind, noun in (("entities", dict, "an object"), ("views", dict, "an object"),
                             ("rsu", list, "a list"), ("name", str, "a string"),
                             ("description", str, "a string")):
         required = key in ("entities", "views")
         if (required and key not in data) or (key in data and not isinstance(data[key], kind)):
-            where = _key_span(src, keys, (), key) if key in data else _first(src)
+            where = key_span(src, keys, (), key) if key in data else first_char(src)
             out.append(error("E150", f'"{key}" must be {noun}' + (" and is missing" if
                              key not in data else ""), where, f"write {SHAPE}"))
             readable = readable and not required
-    out += _duplicates(src, keys, (), "key")
+    out += duplicate_keys(src, keys, (), "key")
     if readable and not data["views"]:
-        out.append(error("E153", "the round has no views", _key_span(src, keys, (), "views"),
+        out.append(error("E153", "the round has no views", key_span(src, keys, (), "views"),
                          'give at least one vehicle\'s view: "views": {"v1": ["Stopped(v1)"]}'))
         readable = False
     return out, readable
@@ -309,62 +312,6 @@ def _validate(vocab: Vocabulary, entities: dict[str, str], all_sorts: list[Groun
                          spans[b] or spans[a], "the vocabulary declares them exclusive; "
                          "remove one"))
     return out
-
-
-def _duplicates(src: Source, keys: Keys, path: tuple[str, ...], noun: str) -> list[Diagnostic]:
-    out, seen = [], set()
-    for key, at in keys.get(path, ()):
-        if key in seen:
-            out.append(error("E154", f"{noun} {key!r} is given twice (JSON keeps only the last)",
-                             src.span(at, at + len(key) + 2), "merge the two into one"))
-        seen.add(key)
-    return out
-
-
-def _key_span(src: Source, keys: Keys, path: tuple[str, ...], key: str) -> Span:
-    at = _key_at(keys, path, key)
-    return src.span(at, at + len(key) + 2)
-
-
-def _object_keys(text: str) -> dict[tuple[str, ...], list[tuple[str, int]]]:
-    """The keys of every JSON object in valid JSON text, by the path of keys leading to the
-    object (() for the top level, ("views",) for the views), with their offsets, in file order."""
-    out: dict[tuple[str, ...], list[tuple[str, int]]] = {}
-    stack: list[tuple[tuple[str, ...], bool]] = []  # (path, is an object) of open containers
-    last: str | None = None  # the key whose value comes next
-    i = 0
-    while i < len(text):
-        ch = text[i]
-        if ch == '"':
-            j = i + 1
-            while text[j] != '"':
-                j += 2 if text[j] == "\\" else 1
-            rest = text[j + 1:].lstrip()
-            if stack and stack[-1][1] and rest.startswith(":"):
-                last = json.loads(text[i:j + 1])
-                out.setdefault(stack[-1][0], []).append((last, i))
-            i = j
-        elif ch in "{[":
-            path = stack[-1][0] + ((last,) if last is not None and stack[-1][1] else ()) \
-                if stack else ()
-            stack.append((path, ch == "{"))
-            last = None
-        elif ch in "}]":
-            stack.pop()
-        i += 1
-    return out
-
-
-def _key_at(keys: dict[tuple[str, ...], list[tuple[str, int]]], path: tuple[str, ...], key: str,
-            nth: int = 0) -> int:
-    """The offset of the `nth` occurrence of `key` in the objects at `path` (0 when absent)."""
-    found = [at for k, at in keys.get(path, ()) if k == key]
-    return found[min(nth, len(found) - 1)] if found else 0
-
-
-def _first(src: Source) -> Span:
-    at = len(src.text) - len(src.text.lstrip())
-    return src.span(at, at + 1)
 
 
 def load_round(path: Path, vocab: Vocabulary, display: str | None = None

@@ -6,6 +6,7 @@
 
 from __future__ import annotations
 
+import difflib
 import json
 import re
 from dataclasses import dataclass
@@ -19,6 +20,8 @@ from golsc_rules.syntax.fol import parse_literals
 from golsc_rules.syntax.source import Source, decode_source
 
 _ENTITY = re.compile(r"^[a-z_][A-Za-z0-9_]*$")
+KEYS = ("name", "description", "entities", "facts")
+SHAPE = '{"entities": {"v1": "vehicle"}, "facts": ["Stopped(v1)"]}'
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,72 @@ def _locate(src: Source, needle: str, after: int = 0) -> Span:
     return src.span(max(at, 0), max(at, 0) + len(needle))
 
 
+# ---- where the keys of a JSON file are (scenes and rounds) ----------------------------------
+Keys = dict[tuple[str, ...], list[tuple[str, int]]]
+
+
+def object_keys(text: str) -> Keys:
+    """The keys of every JSON object in valid JSON text, by the path of keys leading to the
+    object (() for the top level, ("views",) for the views), with their offsets, in file order.
+    `json.loads` keeps only the last of a duplicate key; this keeps them all, for locating."""
+    out: Keys = {}
+    stack: list[tuple[tuple[str, ...], bool]] = []  # (path, is an object) of open containers
+    last: str | None = None  # the key whose value comes next
+    i = 0
+    while i < len(text):
+        ch = text[i]
+        if ch == '"':
+            j = i + 1
+            while text[j] != '"':
+                j += 2 if text[j] == "\\" else 1
+            k = j + 1
+            while k < len(text) and text[k] in " \t\r\n":
+                k += 1
+            if stack and stack[-1][1] and text.startswith(":", k):
+                last = json.loads(text[i:j + 1])
+                out.setdefault(stack[-1][0], []).append((last, i))
+            i = j
+        elif ch in "{[":
+            path = stack[-1][0] + ((last,) if last is not None and stack[-1][1] else ()) \
+                if stack else ()
+            stack.append((path, ch == "{"))
+            last = None
+        elif ch in "}]":
+            stack.pop()
+        i += 1
+    return out
+
+
+def key_at(keys: Keys, path: tuple[str, ...], key: str, nth: int = 0) -> int:
+    """The offset of the `nth` occurrence of `key` in the objects at `path` (0 when absent)."""
+    found = [at for k, at in keys.get(path, ()) if k == key]
+    return found[min(nth, len(found) - 1)] if found else 0
+
+
+def key_span(src: Source, keys: Keys, path: tuple[str, ...], key: str) -> Span:
+    """The span of `key` (with its quotes) in the objects at `path`."""
+    at = key_at(keys, path, key)
+    return src.span(at, at + len(key) + 2)
+
+
+def duplicate_keys(src: Source, keys: Keys, path: tuple[str, ...], noun: str
+                   ) -> list[Diagnostic]:
+    """E154 for each key given twice in one object at `path`, located at the repeat."""
+    out, seen = [], set()
+    for key, at in keys.get(path, ()):
+        if key in seen:
+            out.append(error("E154", f"{noun} {key!r} is given twice (JSON keeps only the last)",
+                             src.span(at, at + len(key) + 2), "merge the two into one"))
+        seen.add(key)
+    return out
+
+
+def first_char(src: Source) -> Span:
+    """The first non-blank character: where a file-wide shape error points."""
+    at = len(src.text) - len(src.text.lstrip())
+    return src.span(at, at + 1)
+
+
 def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diagnostic]]:
     """Validate a scene: JSON shape, entity names and sorts, facts, sorts of arguments,
     a fact and its negation, and observable `exclusive` constraints."""
@@ -61,17 +130,18 @@ def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diag
         data = json.loads(src.text)
     except json.JSONDecodeError as exc:
         return None, [error("E130", f"malformed JSON: {exc.msg}", src.span(exc.pos, exc.pos + 1),
-                            'a scene is {"entities": {...}, "facts": [...]}')]
-    if not isinstance(data, dict) or not isinstance(data.get("entities"), dict) \
-            or not isinstance(data.get("facts", []), list):
-        return None, [error("E131", "a scene must be an object with an \"entities\" object and "
-                            "a \"facts\" list", src.span(0, 1),
-                            '{"entities": {"v1": "vehicle"}, "facts": ["Stopped(v1)"]}')]
-    entities, diags = check_entities(src, vocab, data["entities"])
+                            f"a scene is {SHAPE}")]
+    keys = object_keys(src.text)
+    diags = _check_shape(src, keys, data)
+    if not isinstance(data, dict) or not isinstance(data.get("entities"), dict):
+        return None, diags
+    entities, d = check_entities(src, vocab, data["entities"], key_at(keys, (), "entities"))
+    diags += d + duplicate_keys(src, keys, ("entities",), "entity")
     facts = list(sort_facts(vocab, entities))
     reported: list[GroundLiteral] = []
-    pos = 0
-    for item in data.get("facts", []):
+    items = data.get("facts")
+    pos = key_at(keys, (), "facts", -1)  # JSON keeps the last of a duplicate
+    for item in items if isinstance(items, list) else ():
         if not isinstance(item, str):
             diags.append(error("E131", f"a fact must be a string, not {item!r}",
                                _locate(src, json.dumps(item), pos),
@@ -90,6 +160,36 @@ def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diag
     return Scene(tuple(entities.items()), unique, src.path), []
 
 
+def _check_shape(src: Source, keys: Keys, data: object) -> list[Diagnostic]:
+    """E131 for a scene that is not an object, an unknown (or misspelt) key, a missing or
+    mistyped part; E154 for a key given twice. Each located at its key, else the file's start."""
+    if not isinstance(data, dict):
+        return [error("E131", "a scene must be a JSON object", first_char(src), f"write {SHAPE}")]
+    out = []
+    suggested: set[str] = set()
+    for key in data:
+        if key in KEYS:
+            continue
+        near = difflib.get_close_matches(key, KEYS, n=1)
+        suggested.update(near)
+        hint = (f"did you mean {near[0]!r}?" if near else
+                f'a scene has no "{key}": that is a round file (`golsc-rules round`, '
+                'docs/rounds.md)' if key in ("views", "rsu") else
+                f"the keys of a scene are {', '.join(KEYS)}")
+        out.append(error("E131", f"unknown key {key!r} in a scene",
+                         key_span(src, keys, (), key), hint))
+    for key, kind, noun in (("entities", dict, "an object"), ("facts", list, "a list"),
+                            ("name", str, "a string"), ("description", str, "a string")):
+        if key in data and not isinstance(data[key], kind):
+            out.append(error("E131", f'"{key}" must be {noun}', key_span(src, keys, (), key),
+                             f"write {SHAPE}"))
+        elif key in ("entities", "facts") and key not in data and key not in suggested:
+            out.append(error("E131", f'"{key}" must be {noun} and is missing', first_char(src),
+                             f"write {SHAPE}" + (' (an empty scene has "facts": [])'
+                                                 if key == "facts" else "")))
+    return out + duplicate_keys(src, keys, (), "key")
+
+
 def check_entities(src: Source, vocab: Vocabulary, raw: dict, after: int = 0
                    ) -> tuple[dict[str, str], list[Diagnostic]]:
     """The well-named entities of known sorts (name -> sort); E132/E133 for the others, located
@@ -102,7 +202,6 @@ def check_entities(src: Source, vocab: Vocabulary, raw: dict, after: int = 0
             diags.append(error("E132", f"bad entity name {name!r}", span,
                                "entity names are lower-case identifiers like v1 or p1"))
         elif not isinstance(sort, str) or sort not in vocab.sorts:
-            import difflib
             near = difflib.get_close_matches(str(sort), list(vocab.sorts), n=1)
             diags.append(error("E133", f"unknown sort {sort!r} for entity {name!r}", span,
                                f"did you mean {near[0]!r}?" if near else

@@ -102,9 +102,11 @@ def timeout_finding(check: str, what: str, verdict: Verdict, rules: tuple[str, .
                     spans: tuple[Span | None, ...]) -> Finding:
     """Z506: a check whose answer stayed unknown (never read as passed or failed)."""
     word = "timed out" if verdict.status is SZS.TIMEOUT else "gave up"
+    if "resource limit" in verdict.reason:  # SZS files Z3's rlimit under Timeout too
+        word = "ran out of its resource limit"
     return Finding(check, CODES["timeout"], f"{check}: the solver {word} on {what}; the answer is "
                    "unknown", verdict, rules, spans,
-                   help="raise --timeout, or lower --bound for the bounded checks")
+                   help="raise --timeout (or --rlimit), or lower --bound for the bounded checks")
 
 
 def deep_diagnostics(corpus: object, code: str) -> list[tuple[str, Span | None, str]]:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import math
 import time
+import weakref
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -49,10 +51,20 @@ def new_solver(timeout: float, quantified: bool = False, rlimit: int = 0) -> z3.
 
 
 def limit(solver: z3.Solver, timeout: float, rlimit: int = 0) -> None:
-    """Set the per-check timeout [s] and, when positive, Z3's resource limit."""
-    solver.set("timeout", max(1, int(timeout * 1000)))
+    """Set the per-check timeout [s] (none when infinite: `prove --rlimit` alone) and, when
+    positive, Z3's resource limit, which Z3 counts per check and which does not depend on the
+    machine's speed or load."""
+    if math.isfinite(timeout):
+        solver.set("timeout", max(1, int(timeout * 1000)))
     if rlimit > 0:
         solver.set("rlimit", rlimit)
+        if not math.isfinite(timeout):
+            _RLIMIT_ONLY[solver] = rlimit
+
+
+# Solvers whose only budget is the resource limit: their "canceled" can only mean the limit
+# was hit (Z3 says "canceled" when it is hit in preprocessing), and the report says so.
+_RLIMIT_ONLY: weakref.WeakKeyDictionary[z3.Solver, int] = weakref.WeakKeyDictionary()
 
 
 def check(solver: z3.Solver, assumptions: Sequence[z3.BoolRef] = ()) -> Answer:
@@ -67,7 +79,10 @@ def check(solver: z3.Solver, assumptions: Sequence[z3.BoolRef] = ()) -> Answer:
         return Answer("sat", seconds)
     if res == z3.unsat:
         return Answer("unsat", seconds)
-    return Answer("unknown", seconds, solver.reason_unknown())
+    reason = solver.reason_unknown()
+    if solver in _RLIMIT_ONLY and "resource" not in reason and "cancel" in reason:
+        reason = f"resource limit exceeded (--rlimit {_RLIMIT_ONLY[solver]})"
+    return Answer("unknown", seconds, reason)
 
 
 def minimize_core(solver: z3.Solver, core: list[z3.BoolRef],

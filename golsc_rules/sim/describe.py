@@ -3,13 +3,14 @@ writes its view in the corpus's structured English; its facts are what the Engli
 parses back from that text (the captioner and the logic encoder), so words and facts agree.
 
 Thresholds are the vocabulary's (`threshold` lines): Stopped < 0.1 m/s, Hazard: time to conflict
-< 4 s, Nearby < 30 m, ArrivedSameTime: arrival times within 1 s. NoRoomToClear: a stopped vehicle
-in the exit lane within the vehicle's length + 2 m beyond the box.
+< 4 s, Nearby < 30 m, ArrivedSameTime: arrival times within 1 s (at STOP lines the remembered
+arrivals, world.RoutedVehicle.track_line). NoRoomToClear: a stopped vehicle in the exit lane
+within the vehicle's length + 2 m beyond the box.
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -42,6 +43,13 @@ CONSTANT_NEGATIVES = ("EmergencyMode", "Backing", "Hydroplaning", "LowVisibility
                       "SlipperyRoad", "MakingUTurn", "CrossingSidewalk")
 
 Fact = tuple[str, tuple[str, ...], bool]  # predicate, arguments, negated
+# What anyone who sees an approaching vehicle states about its approach's control (Layout.control)
+CONTROL_FACTS: dict[str, Callable[[str], list[Fact]]] = {
+    "uncontrolled": lambda n: [("AtUncontrolledIntersection", (n,), False)],
+    "all_way": lambda n: [("AtAllWayStop", (n,), False), ("FacesStopSign", (n,), False)],
+    "stop": lambda n: [("FacesStopSign", (n,), False)],
+    "through": lambda n: [("OnThroughRoad", (n,), False)],
+}
 
 
 @dataclass(frozen=True)
@@ -177,6 +185,8 @@ def arrival(a: Body, b: Body) -> str:
     if a.stop_s - a.route_s > ARRIVAL_RANGE or b.stop_s - b.route_s > ARRIVAL_RANGE:
         return ""
     ea, eb = a.eta(), b.eta()
+    if a.arrival is not None and b.arrival is not None:  # STOP lines: remembered arrivals
+        ea, eb = a.arrival, b.arrival
     if abs(ea - eb) < SAME_TIME or (np.isinf(ea) and np.isinf(eb)):
         return "same"
     return "before" if eb < ea else "after"
@@ -193,8 +203,8 @@ def entity_facts(b: Body) -> list[Fact]:
         return out
     if b.stage == "approaching":
         out += [("Approaching", (b.name, INTERSECTION), False),
-                ("AtUncontrolledIntersection", (b.name,), False),
                 ("InsideIntersection", (b.name,), True)]
+        out += CONTROL_FACTS[b.control](b.name)
     elif b.stage == "inside":
         out += [("InsideIntersection", (b.name,), False), ("In", (b.name, INTERSECTION), False)]
     if b.stage in ("approaching", "inside") and b.turn:

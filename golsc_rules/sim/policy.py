@@ -14,6 +14,14 @@ advice and permissions and are not acted on):
 | MustNotOvertake, MustNotBrakeSuddenly, MustNotStop | keep | the current speed |
 | (nothing above) | go | the vehicle's cruise speed |
 
+A STOP sign's or an all-way stop's MustStop (SG-001, RW-012) binds until the vehicle is inside
+the intersection, so read literally it would hold the vehicle at the line for ever; it asks for
+a stop, not a wait. A vehicle that holds a permission to proceed (`MayProceed`: at an all-way
+stop RW-012c grants it to a stopped vehicle that owes nobody a yield) and no duty of the table
+but MustStop is released: from then on its MustStop no longer stops it (the policy remembers
+the release per vehicle), while every other stop duty (a MustYield that appears later) still
+does. A released vehicle that never stopped at its line is a stop-sign infraction (metrics).
+
 Stopping at the stop point follows v = sqrt(2 a_c d) (a_c = 3 m/s2, d the distance left),
 braking at most 6 m/s2 (RoutedVehicle); a stop ordered too late for that brakes at 6 m/s2.
 """
@@ -27,6 +35,8 @@ from typing import Protocol
 from golsc_rules.sim.world import RoutedVehicle
 
 ACTIONS = ("stop", "slow", "keep", "go")  # most restrictive first
+PERMISSIONS = ("MayProceed",)  # a permission to proceed that releases a MustStop
+RELEASED_BY_PERMISSION = ("MustStop",)  # the duties such a permission discharges
 SLOW_SPEED = 4.0  # [m/s]
 MPH = 0.44704  # [m/s] per mile per hour
 # duty -> (action, speed cap [m/s]; None: no cap)
@@ -66,14 +76,29 @@ def predicate(atom: str) -> str:
     return atom.split("(", 1)[0]
 
 
+def _mine(atom: str, vehicle: str) -> bool:
+    """The atom's first argument is the vehicle."""
+    return atom.startswith(predicate(atom) + f"({vehicle})") or \
+        atom.startswith(predicate(atom) + f"({vehicle},")
+
+
 class RulePolicy:
-    """The documented table above."""
+    """The documented table above; it remembers which vehicles a permission released."""
+
+    def __init__(self) -> None:
+        self.released: set[str] = set()
 
     def decide(self, vehicle: str, duties: Sequence[str], description: str = "") -> Command:
+        mine = [d for d in duties if _mine(d, vehicle)]
+        acting = [d for d in mine if predicate(d) in TABLE]
+        if any(predicate(d) in PERMISSIONS for d in mine) and \
+                all(predicate(d) in RELEASED_BY_PERMISSION for d in acting
+                    if TABLE[predicate(d)][0] == "stop"):
+            self.released.add(vehicle)
         action, cap, because = "go", float("inf"), []
-        for duty in duties:
-            entry = TABLE.get(predicate(duty))
-            if entry is None or not duty.startswith(predicate(duty) + f"({vehicle}"):
+        for duty in acting:
+            entry = TABLE[predicate(duty)]
+            if vehicle in self.released and predicate(duty) in RELEASED_BY_PERMISSION:
                 continue
             act, limit = entry
             because.append(duty)

@@ -27,10 +27,11 @@ def picture(scenario: Scenario, at: float, strategy: str = "none", budget: int =
     env.config.update({"screen_width": PICTURE_SIZE, "screen_height": PICTURE_SIZE,
                        "scaling": PICTURE_SCALING, "offscreen_rendering": True})
     corpus, ctx = default_context()
+    policy = RulePolicy()  # one per run: it remembers which vehicles a permission released
     for i in range(int(round(at / ROUND_S))):
         obs = observe(env, scenario, corpus)
         report = run_round(ctx, obs.round, strategy, budget, seed * 1000 + i)
-        drive(env, scenario, report, RulePolicy(), obs.descriptions)
+        drive(env, scenario, report, policy, obs.descriptions)
         env.step(None)
     env.render()  # creates the viewer; the camera follows controlled_vehicles[0] ...
     assert env.viewer is not None

@@ -233,12 +233,12 @@ def _vehicle_run(env: SceneEnv, name: str, hits: Sequence[Collision],
     assert isinstance(v, RoutedVehicle)
     rc = min(max(best, v.route_s()) / route_length(env.road.network, v.planned), 1.0)
     mine = [h.partner_type for h in hits if h.vehicle == name]
-    ip = infraction_penalty(mine, 0, 0, outside_fraction)
+    ip = infraction_penalty(mine, 0, int(v.ran_stop), outside_fraction)
     per = [vr for r in reports for vr in r.vehicles if vr.name == name]
     ul = [vr.ul_sr for vr in per if vr.ul_sr is not None]
     dl = [vr.dl_sr for vr in per if vr.dl_sr is not None]
     metrics = VehicleMetrics(name, round(rc, 6), round(ip, 6), round(rc * ip, 6), len(mine), 0,
-                             0, round(outside_fraction * len(per) * ROUND_S, 3))
+                             int(v.ran_stop), round(outside_fraction * len(per) * ROUND_S, 3))
     return VehicleRun(metrics, round(float(np.mean(ul)), 4) if ul else None,
                       round(float(np.mean(dl)), 4) if dl else None,
                       sum(vr.bits for vr in per))

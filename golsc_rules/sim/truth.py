@@ -54,6 +54,10 @@ class Body:
     crashed: bool
     exit_start: tuple[float, float] | None = None  # [m] where its route's exit lane begins
     exit_heading: float = 0.0  # [rad] the exit lane's direction (exit lanes are straight)
+    control: str = "uncontrolled"  # its approach: uncontrolled, all_way, stop, through
+    # [s] from now to its arrival at its STOP sign's line: negative once there (remembered),
+    # else its eta; None without a sign
+    arrival: float | None = None
 
     @property
     def xy(self) -> np.ndarray:
@@ -69,6 +73,13 @@ class Body:
         if gap <= 0:
             return 0.0
         return gap / self.speed if self.speed > 0.1 else float("inf")
+
+
+def _eta(gap: float, speed: float) -> float:
+    """[s] to cover `gap` [m] at `speed` [m/s] (inf when stopped short of it)."""
+    if gap <= 0:
+        return 0.0
+    return gap / speed if speed > 0.1 else float("inf")
 
 
 def _arm_of(heading: float) -> int:
@@ -116,7 +127,13 @@ def body_of(env: SceneEnv, scenario: Scenario, name: str) -> Body:
         stop = scenario.layout.stop_s(actor.arm)
         out = net.get_lane(planned[-1])
         start = out.position(0.0, 0)
+        arrived = getattr(obj, "arrived_at", None)
+        arrival = None
+        if getattr(obj, "sign_s", None) is not None:
+            arrival = arrived - env.road.clock if arrived is not None else \
+                _eta(stop - s, float(obj.speed))
         return Body(**common, stage=_stage(planned, lane), arm=actor.arm,
+                    control=scenario.layout.control(actor.arm), arrival=arrival,
                     turn=actor.turn, lane=lane, route_s=s, stop_s=stop,
                     path=tuple(_path(net, planned, s)), walking=False,
                     exit_start=(float(start[0]), float(start[1])),

@@ -48,6 +48,17 @@ class Layout:
     lanes_in: tuple[int, int, int, int] = (1, 1, 1, 1)
     lanes_out: tuple[int, int, int, int] = (1, 1, 1, 1)
     crosswalks: tuple[int, ...] = ()
+    stop_signs: tuple[int, ...] = ()  # arms whose approach has a STOP sign at its stop line
+
+    def control(self, arm: int) -> str:
+        """How an arm's approach is controlled: "uncontrolled" (no sign anywhere), "all_way"
+        (a STOP sign on every arm), "stop" (a STOP sign here, not on every arm) or "through"
+        (no sign here, STOP signs on a cross road)."""
+        if not self.stop_signs:
+            return "uncontrolled"
+        if arm in self.stop_signs:
+            return "all_way" if set(self.stop_signs) >= {0, 1, 2, 3} else "stop"
+        return "through"
 
     def stop_s(self, arm: int) -> float:
         """[m] along an arm's inbound lane: where a vehicle stops for the intersection."""
@@ -193,6 +204,8 @@ class RoutedVehicle(ControlledVehicle):
     MAX_BRAKE = 6.0  # [m/s2] an emergency stop on a dry road
     COMFORT_BRAKE = 3.0  # [m/s2] how a planned stop at a line is made
     STOP_MARGIN = 0.5  # [m] the front bumper stops this far before the stop point
+    AT_LINE = 2.0  # [m] a front this close before a stop line has arrived at it
+    STOPPED = 0.1  # [m/s] the vocabulary's Stopped
 
     def __init__(self, road: Road, position: Any, heading: float = 0, speed: float = 0,
                  route: list[LaneIndex] | None = None, cruise: float = 8.0,
@@ -203,6 +216,22 @@ class RoutedVehicle(ControlledVehicle):
         self.speed_cap = cruise  # [m/s] set by the policy
         self.stop_s: float | None = None  # [m] along the route: stop the front there (policy)
         self.target_speed = speed
+        self.sign_s: float | None = None  # [m] along the route: its STOP sign's line, if any
+        self.arrived_at: float | None = None  # [s] when its front reached the sign's line
+        self.made_stop = False  # it stopped at the sign's line before crossing it
+        self.ran_stop = False  # it crossed the sign's line without having stopped
+
+    def track_line(self, clock: float) -> None:
+        """Arrival at a STOP sign's line, the stop made there, or the sign run (per frame)."""
+        if self.sign_s is None:
+            return
+        front = self.route_s() + self.LENGTH / 2
+        if self.arrived_at is None and front >= self.sign_s - self.AT_LINE:
+            self.arrived_at = round(clock, 6)
+        if front <= self.sign_s and self.speed < self.STOPPED and self.arrived_at is not None:
+            self.made_stop = True
+        if front > self.sign_s and not self.made_stop:
+            self.ran_stop = True
 
     def route_s(self) -> float:
         """[m] travelled along the planned route (lanes left behind, then the current one)."""
@@ -352,6 +381,8 @@ class SimRoad(Road):
     def step(self, dt: float) -> None:
         for vehicle in self.vehicles:
             vehicle.step(dt)
+            if isinstance(vehicle, RoutedVehicle):
+                vehicle.track_line(self.clock + dt)
         for i, (a, b) in enumerate(self.watch):
             gap = polygon_gap(np.asarray(a.polygon()[:4]), np.asarray(b.polygon()[:4]))
             self.min_gap[i] = min(self.min_gap[i], gap)
@@ -447,6 +478,8 @@ def _place(road: SimRoad, layout: Layout, actor: Actor, rng: np.random.Generator
     if actor.controlled:
         cls = ConnectedTruck if actor.kind == "truck" else RoutedVehicle
         vehicle = cls(road, pos, heading, actor.speed, rest, actor.cruise, route)
+        if actor.arm in layout.stop_signs and actor.s0 < layout.stop_s(actor.arm):
+            vehicle.sign_s = layout.stop_s(actor.arm)
     else:
         bg = Truck if actor.kind == "truck" else BackgroundCar
         vehicle = bg(road, pos, heading, actor.speed, target_speed=actor.cruise,

@@ -12,9 +12,12 @@ class MalformedScene(LintRule):
     """A scene is not an object with an `entities` object and a `facts` list of strings.
 
     ## What it catches
-    Valid JSON of the wrong shape: a top level that is not an object, `entities` missing or not
-    an object (a list of names, say), `facts` that is not a list, or a fact that is not a string
-    (`["Stopped", "v1"]`). The location is the start of the file.
+    Valid JSON of the wrong shape: a top level that is not an object, `entities` or `facts`
+    missing (the location is the start of the file; an empty scene has `"facts": []`), a part of
+    the wrong type (`entities` as a list of names, `facts` that is not a list, a fact that is
+    not a string such as `["Stopped", "v1"]`: the location is its key), or a key a scene does
+    not have (`"fatcs"`, with a did-you-mean; `"views"` and `"rsu"` belong to rounds, read by
+    `golsc-rules round`). A scene may also have a `"name"` and a `"description"`.
 
     ## Why it matters
     A scene names its entities with their sorts, then lists what perception reports about them;

@@ -1,6 +1,6 @@
-"""E154: a round gives an entity, a view or a key twice.
+"""E154: a round or a scene gives an entity, a view or a key twice.
 
-Emitted by `ir/rounds.py`; this class documents the code and makes it selectable (no `check`).
+Emitted by `ir/rounds.py` and `ir/scene.py`; this class documents the code and makes it selectable (no `check`).
 """
 
 from __future__ import annotations
@@ -9,11 +9,12 @@ from golsc_rules.lint.base import LintRule
 
 
 class DuplicateRoundKey(LintRule):
-    """A round gives an entity, a view or a key twice.
+    """A round or a scene gives an entity, a view or a key twice.
 
     ## What it catches
-    The same key twice in one JSON object of a round: an entity declared twice, two views for
-    one vehicle, or two `"views"` (or `"rsu"`) parts. The location is the second one.
+    The same key twice in one JSON object of a round or a scene: an entity declared twice, two
+    views for one vehicle, or two `"views"`, `"rsu"` or `"facts"` parts. The location is the
+    second one.
 
     ## Why it matters
     JSON keeps only the last of the two, so the first view (or the first sort) would be
@@ -34,4 +35,4 @@ class DuplicateRoundKey(LintRule):
     """
 
     code = "E154"
-    name = "duplicate-round-key"
+    name = "duplicate-key"

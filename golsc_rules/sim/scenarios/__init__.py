@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from golsc_rules.sim.scenarios import (
+    all_way_stop,
     crossing_occluded,
     left_turn_truck,
     pedestrian_truck,
@@ -12,4 +13,4 @@ from golsc_rules.sim.world import Scenario
 
 SCENARIOS: dict[str, Scenario] = {m.SCENARIO.name: m.SCENARIO
                                   for m in (crossing_occluded, pedestrian_truck, left_turn_truck,
-                                            stopped_hidden)}
+                                            stopped_hidden, all_way_stop)}
