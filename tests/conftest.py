@@ -270,3 +270,9 @@ def raised(fn, *args, **kwargs):
     with pytest.raises(GolscError) as info:
         fn(*args, **kwargs)
     return info.value.diagnostics
+
+
+@pytest.fixture
+def clean(tmp_path: Path) -> Path:
+    """A small clean corpus (vocabulary and one rule file) in a temporary folder."""
+    return write_corpus(tmp_path / "clean")

@@ -22,11 +22,6 @@ FINDINGS = (
 
 
 @pytest.fixture
-def clean(tmp_path: Path) -> Path:
-    return write_corpus(tmp_path / "clean")
-
-
-@pytest.fixture
 def findings(tmp_path: Path) -> Path:
     return write_corpus(tmp_path / "findings", {"clean.rules": CLEAN_RULES, "bad.rules": FINDINGS})
 

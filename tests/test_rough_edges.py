@@ -33,11 +33,6 @@ def cli(*args: object) -> Run:
 
 
 @pytest.fixture
-def clean(tmp_path: Path) -> Path:
-    return write_corpus(tmp_path / "clean")
-
-
-@pytest.fixture
 def broken(tmp_path: Path) -> Path:
     """A corpus with one clean file and one rule with an unknown predicate."""
     return write_corpus(tmp_path / "broken", {"clean.rules": CLEAN_RULES, "bad.rules": BAD_RULE})
