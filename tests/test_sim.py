@@ -143,7 +143,14 @@ def test_none_collides_and_full_does_not(scenario: Scenario) -> None:
     shared, _ = replay(short(scenario, cut), "full", 25, 0)
     assert any(c.vehicle == scenario.victim and c.partner == scenario.hazard
                for c in alone.collisions)
-    assert shared.collisions == () and shared.min_gap > 0.5
+    # the failure analysis names a duty the victim lacked and another vehicle's dropped atom
+    why = [f for f in alone.failures if f.vehicle == scenario.victim]
+    assert why and why[0].missing and why[0].round_time is not None
+    assert why[0].round_time <= why[0].time
+    assert any("uplink from" in n and not n.endswith(f"from {scenario.victim})")
+               for _, needs in why[0].needs for n in needs), why[0]
+    assert alone.record()["failures"][0]["missing"] == list(alone.failures[0].missing)
+    assert shared.collisions == () and shared.min_gap > 0.5 and shared.failures == ()
     victim = next(v for v in shared.vehicles if v.metrics.name == scenario.victim)
     assert victim.ul_sr == 1.0 and victim.metrics.ds > 0
 

@@ -62,6 +62,44 @@ class VehicleRun:
 
 
 @dataclass(frozen=True)
+class Failure:
+    """Why a collision happened, as the paper's failure analysis says it: the duties the
+    full-information closure held for the vehicle in the last round before the collision in
+    which it lacked any, and for each the dropped atoms (and on which link) that would have
+    given it. Empty `missing`: the vehicle held every duty, so sharing was not the cause."""
+
+    vehicle: str
+    partner: str
+    time: float  # [s] of the collision
+    round_time: float | None  # [s] the round the duties are from (None: none was lacking)
+    missing: tuple[str, ...]
+    needs: tuple[tuple[str, tuple[str, ...]], ...]  # duty -> "atom (uplink from v2)"
+
+    def record(self) -> dict:
+        return {"vehicle": self.vehicle, "partner": self.partner, "time": self.time,
+                "round_time": self.round_time, "missing": list(self.missing),
+                "needs": {duty: list(why) for duty, why in self.needs}}
+
+
+def failures(hits: Sequence[Collision], reports: Sequence[RoundReport]) -> tuple[Failure, ...]:
+    """The failure analysis of each collision of a controlled vehicle (`Failure`)."""
+    out = []
+    for hit in hits:
+        before = [(i * ROUND_S, vr) for i, r in enumerate(reports) if i * ROUND_S <= hit.time
+                  for vr in r.vehicles if vr.name == hit.vehicle]
+        lacking = [(t, vr) for t, vr in before if vr.missing]
+        if not lacking:
+            if before:  # a controlled vehicle that held every duty
+                out.append(Failure(hit.vehicle, hit.partner, hit.time, None, (), ()))
+            continue
+        t, vr = lacking[-1]
+        needs = tuple((duty, tuple(f"{n.atom} ({n.link} from {n.source})" for n in why))
+                      for duty, why in vr.needs)
+        out.append(Failure(hit.vehicle, hit.partner, hit.time, round(t, 3), vr.missing, needs))
+    return tuple(out)
+
+
+@dataclass(frozen=True)
 class RunResult:
     """A run's record: what the acceptance check reads, and the hazard's outcome."""
 
@@ -75,6 +113,7 @@ class RunResult:
     sim_time: float  # [s]
     min_gap: float  # [m] closest approach of the scenario's victim and hazard
     actions: tuple[tuple[str, ...], ...] = field(default=())  # per round, per vehicle
+    failures: tuple[Failure, ...] = ()  # the failure analysis of each collision
 
     @property
     def victim_collided(self) -> bool:
@@ -100,7 +139,8 @@ class RunResult:
                              for v in self.vehicles},
                 "min_gap": round(self.min_gap, 3) if np.isfinite(self.min_gap) else None,
                 "rounds": self.rounds,
-                "sim_time": self.sim_time}
+                "sim_time": self.sim_time,
+                "failures": [f.record() for f in self.failures]}
 
 
 @lru_cache(maxsize=1)
@@ -213,7 +253,8 @@ def replay(scenario: Scenario, strategy: str, budget: int | None = 25, seed: int
                                   progress[n]) for n in controlled)
     gap = road.min_gap[0] if road.min_gap else float("inf")
     result = RunResult(scenario.name, strategy, budget, seed, hits, vehicles, rounds,
-                       round(rounds * ROUND_S, 3), float(gap), tuple(actions))
+                       round(rounds * ROUND_S, 3), float(gap), tuple(actions),
+                       failures(hits, reports))
     return result, tuple(kept)
 
 
