@@ -202,7 +202,7 @@ def test_smtlib_rules_export_with_a_scene_is_the_closure(bundled):
     assertions = list(z3.parse_smt2_string(text))
     preds = scene_predicates(engine.program, corpus.vocabulary)
     assert sum(check_first_order(assertions, SmtNames(), engine.program, scene, engine, preds)
-               for scene in scenes(bundled, 99, 4, most=3)) > 5
+               for scene in scenes(bundled, 99, 2, most=3)) > 30
 
 
 # ---- TPTP: tokenizer, syntax check, translation back to z3 ------------------------------------
@@ -371,7 +371,7 @@ def test_tptp_rules_export_with_a_scene_is_the_closure(bundled):
     assertions = [f for _, _, f in reader.statements()]
     preds = scene_predicates(engine.program, corpus.vocabulary)
     assert sum(check_first_order(assertions, TptpNames(reader), engine.program, scene, engine,
-                                 preds) for scene in scenes(bundled, 99, 4, most=3)) > 5
+                                 preds) for scene in scenes(bundled, 99, 2, most=3)) > 30
 
 
 def mentioned(program: Program, scene: Scene) -> list[Atom]:
