@@ -77,9 +77,9 @@ def _case_scenes_agree(bundled, every: int) -> None:  # type: ignore[no-untyped-
     assert sum(agree(corpus.vocabulary, engine, c.scene) for c in chosen) > len(chosen) // 2
 
 
-def test_a_third_of_the_regression_case_scenes(bundled):
-    """Every third case of the suite, in file order (all of them behind `slow`)."""
-    _case_scenes_agree(bundled, 3)
+def test_a_fifth_of_the_regression_case_scenes(bundled):
+    """Every fifth case of the suite, in file order (all of them behind `slow`)."""
+    _case_scenes_agree(bundled, 5)
 
 
 @pytest.mark.slow
