@@ -222,21 +222,7 @@ def rule_activation(model: RuleModel, evidence: Evidence, prior: Prior,
         # summed in the order of the pairs (cumsum is sequential), as `_activation` does
         total = np.cumsum(terms, axis=1)[:, -1] if len(entities) else np.zeros(len(subjects))
         return 0.0 - np.expm1(total)
-    none = (0, 0)
-    keys: list[tuple[str, ...]] = []
-    cells: list[tuple[int, int]] = []
-    for s in subjects:
-        f1, v1 = m1.get(s, none)
-        if lang.pair:
-            for b in entities:
-                if b != s:
-                    f2, v2 = m2.get(b, none)
-                    fd, vd = duo.get((s, b), none)
-                    keys.append((s, b))
-                    cells.append((f1 | f2 | fd, v1 | v2 | vd))
-        else:
-            keys.append((s,))
-            cells.append((f1, v1))
+    keys, cells = _cells(lang, subjects, entities, m1, m2, duo)
     probs = [table[c] if c in table else table.add(c) for c in cells]
     return _activation(keys, np.clip(np.array(probs, dtype=float), 0.0, 1.0), subjects)
 
@@ -272,8 +258,6 @@ def observations(lang: Language, entities: Sequence[str], values: Values
     computed on bit masks: the observations (pairs or entities), the distinct cubes in order of
     first appearance, their multiplicities and the index of each observation's cube."""
     m1, m2, duo = _observation_masks(lang, values)
-    none = (0, 0)
-    keys: tuple[tuple[str, ...], ...]
     if lang.pair and lang.T <= MASK_BITS and len(entities) >= 2:
         keys = tuple(itertools.permutations(entities, 2))
         f, v = _pair_cells(entities, entities, m1, m2, duo)
@@ -286,22 +270,36 @@ def observations(lang: Language, entities: Sequence[str], values: Values
         which = rank[inverse.ravel()]
         mult = np.bincount(which, minlength=len(seq)).astype(float)
         return keys, tuple(cube_of(*map(int, pairs[i])) for i in seq), mult, which
-    if lang.pair:
-        keys = tuple(itertools.permutations(entities, 2))
-        cells = []
-        for a, b in keys:
-            f1, v1 = m1.get(a, none)
-            f2, v2 = m2.get(b, none)
-            fd, vd = duo.get((a, b), none)
-            cells.append((f1 | f2 | fd, v1 | v2 | vd))
-    else:
-        keys = tuple((e,) for e in entities)
-        cells = [m1.get(e, none) for e in entities]
+    listed, cells = _cells(lang, entities, entities, m1, m2, duo)
     order: dict[tuple[int, int], int] = {}
     which = np.fromiter((order.setdefault(c, len(order)) for c in cells), dtype=np.intp,
                         count=len(cells))
     mult = np.bincount(which, minlength=len(order)).astype(float)
-    return keys, tuple(cube_of(*c) for c in order), mult, which
+    return tuple(listed), tuple(cube_of(*c) for c in order), mult, which
+
+
+def _cells(lang: Language, rows: Sequence[str], entities: Sequence[str], m1: Masks, m2: Masks,
+           duo: dict[tuple[str, str], tuple[int, int]]
+           ) -> tuple[list[tuple[str, ...]], list[tuple[int, int]]]:
+    """The observations of the rows, in order ((a, b) for each b != a of the entities, or (a,)
+    in a one-variable language), and the masks of their cubes, as Python ints (any T): what
+    `_pair_cells` computes in int64 matrices for pair languages of up to `MASK_BITS` slots."""
+    none = (0, 0)
+    keys: list[tuple[str, ...]] = []
+    cells: list[tuple[int, int]] = []
+    for a in rows:
+        f1, v1 = m1.get(a, none)
+        if not lang.pair:
+            keys.append((a,))
+            cells.append((f1, v1))
+            continue
+        for b in entities:
+            if b != a:
+                f2, v2 = m2.get(b, none)
+                fd, vd = duo.get((a, b), none)
+                keys.append((a, b))
+                cells.append((f1 | f2 | fd, v1 | v2 | vd))
+    return keys, cells
 
 
 def _observation_masks(lang: Language, values: Values
