@@ -32,7 +32,14 @@ import numpy as np
 from golsc_rules.comm import STRATEGIES
 from golsc_rules.comm.message import Code, atom_text, sort_key
 from golsc_rules.inductive.hypotheses import RuleModel, subject_entities
-from golsc_rules.inductive.model import Evidence, Prior, RuleScore, WmcCache, rule_activation, score_rule
+from golsc_rules.inductive.model import (
+    Evidence,
+    Prior,
+    RuleScore,
+    WmcCache,
+    rule_activation,
+    score_rule,
+)
 from golsc_rules.inductive.support import DialsNotConverged
 from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary
 from golsc_rules.ir.vocabulary import Vocabulary

@@ -137,10 +137,11 @@ def _ground(atom: Lit) -> GroundLiteral:
 
 def uplink_scorer(ctx: Context, knowledge: Sequence[Lit], options: enc.Options,
                   sender: str | None = None) -> enc.Scorer:
-    """The hypotheses of a sender's view, with deduction on the messages (`proved_by`)."""
+    """The hypotheses of a sender's view, with deduction on the messages (`Prover`)."""
     cands = sorted(dict.fromkeys(knowledge), key=sort_key)
-    return enc.Scorer(ctx.models, ctx.vocab, cands, proved_by(ctx, knowledge), options,
-                      ctx.cache, Prover(ctx, cands), sender)
+    prover = Prover(ctx, cands)  # the view's own closure too: the same, over fewer clauses
+    return enc.Scorer(ctx.models, ctx.vocab, cands, prover(cands), options, ctx.cache, prover,
+                      sender)
 
 
 def select_uplink(ctx: Context, knowledge: Sequence[Lit], strategy: str, k: int | None,
@@ -173,15 +174,11 @@ def _baseline(ctx: Context, cands: Sequence[Lit], strategy: str, k: int | None, 
     return enc.Selection(atoms, code.length(list(atoms)))
 
 
-def proved_by(ctx: Context, atoms: Sequence[Lit]) -> dict[str, set[str]]:
-    """rule id -> the subjects (first head argument) of the duties it derives from the atoms."""
-    return ctx.engine.closure(list(atoms)).subjects_by_rule()
-
-
 class Prover:
-    """`proved_by` for the messages drawn from one sender's knowledge: closures over the
-    program restricted to the clauses that can fire on atoms of those names
-    (`ir.program.restrict`), the same closures at a fraction of the cost."""
+    """What a message drawn from one sender's knowledge proves: rule id -> the subjects (first
+    head argument) of the duties it derives, from closures over the program restricted to the
+    clauses that can fire on atoms of those names (`ir.program.restrict`), the same closures
+    at a fraction of the cost."""
 
     def __init__(self, ctx: Context, knowledge: Sequence[Lit]) -> None:
         self.engine = Engine(restrict(ctx.engine.program, {a.name for a in knowledge}),
