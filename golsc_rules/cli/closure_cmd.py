@@ -15,6 +15,7 @@ from golsc_rules.cli.common import (
     VocabOpt,
     load_corpus_or_exit,
     load_scene_or_exit,
+    plural,
     print_diagnostics,
 )
 from golsc_rules.errors import GolscError
@@ -55,7 +56,7 @@ def closure(facts: Annotated[Path, typer.Option("--facts", help="A scene file (J
         typer.echo(f"  by {d.rule_id}: {', '.join(map(str, d.premises))}")
         for a in d.absent:
             typer.echo(f"  unless (none known): {engine.exception_text(a)}")
-    typer.echo(f"{len(derivations)} derived atom{'s' if len(derivations) != 1 else ''}")
+    typer.echo(f"{plural(len(derivations), 'derived atom')}")
 
 
 def _json(engine, d) -> dict[str, object]:  # type: ignore[no-untyped-def]

@@ -15,6 +15,7 @@ from golsc_rules.cli.common import (
     VocabOpt,
     load_corpus_or_exit,
     load_round_or_exit,
+    plural,
     print_diagnostics,
 )
 from golsc_rules.errors import GolscError
@@ -85,13 +86,6 @@ def _options(objective: Objective, prior: PriorName, priors: Optional[Path], fam
                        err=True)
             raise typer.Exit(EXIT_USAGE) from None
     return Options(objective.value, family.value, p)
-
-
-def _n(n: int, word: str) -> str:
-    """`1 atom`, `2 atoms`, `1 duty`, `3 duties`."""
-    if n == 1:
-        return f"1 {word}"
-    return f"{n} {word[:-1]}ies" if word.endswith("y") else f"{n} {word}s"
 
 
 def _sr(x: float | None) -> str:
@@ -190,9 +184,9 @@ def round_(round_file: Annotated[Path, typer.Argument(help="A round file (JSON).
     for d in rep.disagreements:
         typer.echo(f"sensor disagreement: {d}")
     for v in rep.vehicles:
-        typer.echo(f"{v.name}: sent {_n(len(v.uplink), 'atom')}, received "
+        typer.echo(f"{v.name}: sent {plural(len(v.uplink), 'atom')}, received "
                    f"{len(v.downlink)} ({v.bits} bits); uplink SR {_sr(v.ul_sr)}, downlink SR "
-                   f"{_sr(v.dl_sr)}; holds {_n(len(v.holds), 'duty')}, misses {len(v.missing)}")
+                   f"{_sr(v.dl_sr)}; holds {plural(len(v.holds), 'duty')}, misses {len(v.missing)}")
         for duty, needs in v.needs:
             why = ", ".join(f"{n.atom} ({n.link} from {n.source})" for n in needs) or "-"
             typer.echo(f"  missing {duty}: needs {why}")

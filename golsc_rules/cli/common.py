@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Collection
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, Optional, TypeVar
+from typing import TYPE_CHECKING, Annotated, NoReturn, Optional, TypeVar
 
 import typer
 
@@ -60,6 +60,21 @@ def print_diagnostics(diags: list[Diagnostic], corpus: Corpus | None = None,
                            source_lookup(corpus, sources)), err=True)
 
 
+def plural(n: int, word: str) -> str:
+    """`1 atom`, `2 atoms`, `1 duty`, `3 duties`."""
+    if n == 1:
+        return f"1 {word}"
+    return f"{n} {word[:-1]}ies" if word.endswith("y") else f"{n} {word}s"
+
+
+def usage_error(message: str, help_: str = "") -> NoReturn:
+    """A mistake on the command line: `error: ...`, a `help:` line, exit 2."""
+    typer.echo(f"error: {message}", err=True)
+    if help_:
+        typer.echo(f"  help: {help_}", err=True)
+    raise typer.Exit(EXIT_USAGE)
+
+
 def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]],
                         tolerated: Collection[str] = ()) -> Corpus:
     """The corpus, or exit 2 (bad input, docs/cli.md) for unreadable paths and for errors in
@@ -75,7 +90,7 @@ def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]]
     errors = [d for d in diags if d.severity == Severity.ERROR and d.code not in tolerated]
     if errors:
         n = len(errors)
-        typer.echo(f"error: the rules have {n} error{'s' if n != 1 else ''} "
+        typer.echo(f"error: the rules have {plural(n, 'error')} "
                    "(`golsc-rules lint` checks them):", err=True)
         print_diagnostics(errors, corpus)
         raise typer.Exit(EXIT_USAGE)

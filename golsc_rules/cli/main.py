@@ -12,9 +12,15 @@ from typing import Annotated, Optional
 import typer
 
 from golsc_rules import __version__
-from golsc_rules.cli.common import EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE, source_lookup
+from golsc_rules.cli.common import (
+    EXIT_CLEAN,
+    EXIT_FINDINGS,
+    EXIT_USAGE,
+    load_corpus_or_exit,
+    plural,
+    source_lookup,
+)
 from golsc_rules.errors import GolscError
-from golsc_rules.ir.corpus import Corpus
 from golsc_rules.lint import render as lint_render
 from golsc_rules.lint.registry import unknown_selectors
 from golsc_rules.lint.runner import lint as run_lint
@@ -162,7 +168,7 @@ def fmt(paths: PathsArg = None,
                 write_atomically(path, res.formatted)
                 typer.echo(f"reformatted {name}")
     verb = "would be reformatted" if check else "reformatted"
-    typer.echo(f"{changed} file{'s' if changed != 1 else ''} {verb}, "
+    typer.echo(f"{plural(changed, 'file')} {verb}, "
                f"{len(targets) - changed - failed} unchanged, {failed} could not be parsed")
     raise typer.Exit(EXIT_FINDINGS if failed or (check and changed) else EXIT_CLEAN)
 
@@ -170,12 +176,6 @@ def fmt(paths: PathsArg = None,
 def _usage(message: str):  # type: ignore[no-untyped-def]
     from golsc_rules.errors import error
     return error("E110", message, None, "check the path")
-
-
-def _load_checked(paths: Optional[list[Path]], vocab: Optional[list[Path]]) -> Corpus:
-    """The corpus, or exit 2 with its errors: `show` and `list` read it, they do not lint it."""
-    from golsc_rules.cli.common import load_corpus_or_exit
-    return load_corpus_or_exit(paths, vocab)
 
 
 @app.command()
@@ -189,7 +189,7 @@ def show(rule_id: Annotated[str, typer.Argument(help="A rule id, e.g. RW-008.")]
     from golsc_rules.render.english import rule_sentence
     from golsc_rules.render.fol import rule_text
 
-    corpus = _load_checked(paths, vocab)
+    corpus = load_corpus_or_exit(paths, vocab)  # read, not linted: errors exit 2
     rule = corpus.rule(rule_id)
     if rule is None:
         import difflib
@@ -236,7 +236,7 @@ def list_rules(section: Annotated[Optional[str], typer.Option(
                    "--rules", help="Rule files or folders (default: the bundled corpus).")]
                = None, vocab: VocabOpt = None) -> None:
     """List the rules: id, modality, title and handbook section."""
-    corpus = _load_checked(paths, vocab)
+    corpus = load_corpus_or_exit(paths, vocab)  # read, not linted: errors exit 2
     rules = [r for r in corpus.rules
              if section is None or r.citation.handbook.lower().startswith(section.lower())]
     if section is not None and not rules:

@@ -20,6 +20,7 @@ from golsc_rules.cli.common import (
     RulesOpt,
     VocabOpt,
     load_corpus_or_exit,
+    usage_error,
 )
 
 CHECK_NAMES = ("consistency", "conflicts", "redundancy", "vacuity", "equivalence")
@@ -61,7 +62,7 @@ def prove(goal: Annotated[str | None, typer.Argument(
     """Check the corpus with Z3. Exit 0 when every check passes, 1 on findings or unknowns."""
     if (timeout is not None and timeout <= 0) or bound < 1 or \
             (rlimit is not None and rlimit < 1):
-        _usage("--timeout must be positive, --rlimit and --bound at least 1")
+        usage_error("--timeout must be positive, --rlimit and --bound at least 1")
     from golsc_rules.logic.solver import DEFAULT_TIMEOUT
 
     if timeout is None:  # a wall clock next to --rlimit would make verdicts vary again
@@ -69,10 +70,10 @@ def prove(goal: Annotated[str | None, typer.Argument(
     corpus = load_corpus_or_exit(rules, vocab, _TOLERATED)
     if facts is not None:
         if rlimit is not None:
-            _usage("--rlimit is for the corpus checks; use --timeout with --facts")
+            usage_error("--rlimit is for the corpus checks; use --timeout with --facts")
         raise typer.Exit(_goal(corpus, facts, goal, output_format.value, timeout))
     if goal is not None:
-        _usage(f"unexpected argument {goal!r}: a goal needs --facts SCENE.json")
+        usage_error(f"unexpected argument {goal!r}: a goal needs --facts SCENE.json")
     from golsc_rules.logic.checks import run_checks
     from golsc_rules.logic.context import Options
 
@@ -85,25 +86,18 @@ def prove(goal: Annotated[str | None, typer.Argument(
     raise typer.Exit(EXIT_CLEAN if report.passed else EXIT_FINDINGS)
 
 
-def _usage(message: str, help: str = "") -> None:
-    typer.echo(f"error: {message}", err=True)
-    if help:
-        typer.echo(f"  help: {help}", err=True)
-    raise typer.Exit(EXIT_USAGE)
-
-
 def _checks(given: list[str] | None) -> tuple[str, ...]:
     names = [n.strip() for v in (given or ["all"]) for n in v.split(",") if n.strip()]
     bad = [n for n in names if n not in (*CHECK_NAMES, "all")]
     if bad:
-        _usage(f"unknown check: {', '.join(bad)}", f"the checks are: {', '.join(CHECK_NAMES)}, all")
+        usage_error(f"unknown check: {', '.join(bad)}", f"the checks are: {', '.join(CHECK_NAMES)}, all")
     return CHECK_NAMES if "all" in names else tuple(n for n in CHECK_NAMES if n in names)
 
 
 def _goal(corpus, facts: Path, goal: str | None, output_format: str,  # type: ignore[no-untyped-def]
           timeout: float) -> int:
     if goal is None:
-        _usage("--facts needs a GOAL, e.g. golsc-rules prove --facts scene.json "
+        usage_error("--facts needs a GOAL, e.g. golsc-rules prove --facts scene.json "
                "'MustYield(v1, p1)'")
     name = "golsc_rules.cli.prove_goal"
     if importlib.util.find_spec(name) is None:

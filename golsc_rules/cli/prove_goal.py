@@ -9,7 +9,7 @@ from pathlib import Path
 
 import typer
 
-from golsc_rules.cli.common import print_diagnostics
+from golsc_rules.cli.common import plural, print_diagnostics
 from golsc_rules.errors import Diagnostic, GolscError, error
 from golsc_rules.ir.corpus import Corpus, display_path
 from golsc_rules.ir.facts import GroundLiteral, from_fol
@@ -147,7 +147,7 @@ def render_text(result: Entailment, scene: Scene) -> str:
         return "\n".join(lines)
     pred = result.goal.partition("(")[0]
     closest = sorted(result.attempts, key=lambda a: a.distance)  # stable: program order
-    lines.append(f"  why not: the {len(closest)} rule{'s' if len(closest) != 1 else ''} "
+    lines.append(f"  why not: the {plural(len(closest), 'rule')} "
                  f"concluding {pred}, closest to firing first")
     for a in closest[:MAX_ATTEMPTS]:
         binding = ", ".join(f"{v} = {e}" for v, e in a.binding)

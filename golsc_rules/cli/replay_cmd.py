@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Annotated, Any, Optional
 
 import typer
 
-from golsc_rules.cli.common import EXIT_USAGE
+from golsc_rules.cli.common import plural, usage_error
 from golsc_rules.comm import STRATEGIES
 
 if TYPE_CHECKING:
@@ -172,8 +172,8 @@ def summary_lines(records: Sequence[dict]) -> list[str]:
         groups.setdefault((r["scenario"], r["strategy"], r["budget"]), []).append(r)
     for (name, strategy, k), rs in groups.items():
         hit = sum(bool(r["collisions"]) for r in rs)
-        lines.append(f"{name} / {strategy} / k = {k}: {hit} of {len(rs)} "
-                     f"run{'s' if len(rs) != 1 else ''} with a collision")
+        lines.append(f"{name} / {strategy} / k = {k}: {hit} of {plural(len(rs), 'run')} "
+                     "with a collision")
     return lines
 
 
@@ -184,12 +184,6 @@ def _num(x: float | None) -> str:
 def _sr(values: Sequence[float | None]) -> str:
     vals = [v for v in values if v is not None]
     return "-" if not vals else f"{100 * sum(vals) / len(vals):.1f}%"
-
-
-def _fail(message: str, help_: str) -> None:
-    typer.echo(f"error: {message}", err=True)
-    typer.echo(f"  help: {help_}", err=True)
-    raise typer.Exit(EXIT_USAGE)
 
 
 def replay(scenario: Annotated[Optional[list[str]], typer.Argument(
@@ -216,15 +210,15 @@ def replay(scenario: Annotated[Optional[list[str]], typer.Argument(
     import importlib.util
 
     if importlib.util.find_spec("highway_env") is None:  # the sim extra; only sim imports it
-        _fail("the replays need highway-env, which is not installed",
+        usage_error("the replays need highway-env, which is not installed",
               "install the sim extra: pip install '.[sim]'")
     try:
         names = scenarios_named(scenario or [])
         strategies, budgets = strategies_named(strategy), budgets_given(budget)
     except UsageError as exc:
-        _fail(str(exc), exc.help)
+        usage_error(str(exc), exc.help)
     if out is not None and out.exists() and not out.is_dir():
-        _fail(f"--out {out} is a file", "give a folder (it is created if missing)")
+        usage_error(f"--out {out} is a file", "give a folder (it is created if missing)")
     records = _run_with_progress(names, strategies, budgets, seeds, out, duration)
     if output_format is Fmt.json:
         typer.echo(json.dumps(records, indent=2, ensure_ascii=False))
@@ -232,7 +226,7 @@ def replay(scenario: Annotated[Optional[list[str]], typer.Argument(
     for line in summary_lines(records):
         typer.echo(line)
     if out is not None:
-        typer.echo(f"wrote {len(records)} record{'s' if len(records) != 1 else ''} to "
+        typer.echo(f"wrote {plural(len(records), 'record')} to "
                    f"{out / 'records'} and their rounds to {out / 'rounds'}")
 
 
