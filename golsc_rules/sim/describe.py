@@ -91,12 +91,12 @@ def read(corpus: Corpus, owner: str, text: str) -> Description:
     lits, diags = from_english(nodes, vocab)
     if diags:
         raise GolscError(diags)
-    sort_of = {vocab.sort_predicate(s): s for s in vocab.sorts}
     sorts: dict[str, str] = {}
     facts = []
     for lit in lits:
-        if lit.atom.pred in sort_of:
-            sorts.setdefault(lit.atom.args[0], sort_of[lit.atom.pred])
+        sort = vocab.predicates[lit.atom.pred].sort_of  # the sort a sort predicate declares
+        if sort is not None:
+            sorts.setdefault(lit.atom.args[0], sort)
         else:
             facts.append(lit)
     return Description(owner, text, tuple(dict.fromkeys(facts)), tuple(sorts.items()))
