@@ -49,6 +49,11 @@ CONTROL_FACTS: dict[str, Callable[[str], list[Fact]]] = {
     "all_way": lambda n: [("AtAllWayStop", (n,), False), ("FacesStopSign", (n,), False)],
     "stop": lambda n: [("FacesStopSign", (n,), False)],
     "through": lambda n: [("OnThroughRoad", (n,), False)],
+    "yield": lambda n: [("FacesYieldSign", (n,), False)],
+    "terminating": lambda n: [("AtUncontrolledIntersection", (n,), False),
+                              ("OnTerminatingRoad", (n,), False)],
+    "major": lambda n: [("AtUncontrolledIntersection", (n,), False),
+                        ("OnThroughRoad", (n,), False)],
 }
 
 

@@ -49,16 +49,23 @@ class Layout:
     lanes_out: tuple[int, int, int, int] = (1, 1, 1, 1)
     crosswalks: tuple[int, ...] = ()
     stop_signs: tuple[int, ...] = ()  # arms whose approach has a STOP sign at its stop line
+    yield_signs: tuple[int, ...] = ()  # arms whose approach has a YIELD sign
+    arms: tuple[int, ...] = (0, 1, 2, 3)  # the arms that exist (three: a T junction)
 
     def control(self, arm: int) -> str:
         """How an arm's approach is controlled: "uncontrolled" (no sign anywhere), "all_way"
-        (a STOP sign on every arm), "stop" (a STOP sign here, not on every arm) or "through"
-        (no sign here, STOP signs on a cross road)."""
-        if not self.stop_signs:
-            return "uncontrolled"
-        if arm in self.stop_signs:
-            return "all_way" if set(self.stop_signs) >= {0, 1, 2, 3} else "stop"
-        return "through"
+        (a STOP sign on every arm), "stop" (a STOP sign here, not on every arm), "yield" (a
+        YIELD sign here), "through" (no sign here, signs on a cross road); at a T junction
+        without signs, "terminating" (the arm facing the missing one) or "major"."""
+        if arm in self.yield_signs:
+            return "yield"
+        if self.stop_signs and arm in self.stop_signs:
+            return "all_way" if set(self.stop_signs) >= set(self.arms) else "stop"
+        if self.stop_signs or self.yield_signs:
+            return "through"
+        if len(self.arms) == 3:
+            return "terminating" if (arm + 2) % 4 not in self.arms else "major"
+        return "uncontrolled"
 
     def stop_s(self, arm: int) -> float:
         """[m] along an arm's inbound lane: where a vehicle stops for the intersection."""
@@ -82,7 +89,7 @@ def build_network(layout: Layout) -> RoadNetwork:
     from the innermost lane, right turns from the outermost."""
     net = RoadNetwork()
     c, s, n = LineType.CONTINUOUS_LINE, LineType.STRIPED, LineType.NONE
-    for k in range(4):
+    for k in layout.arms:
         for j in range(layout.lanes_in[k]):
             a, b = rot(np.array([[_lane_x(j), BOX + ARM], [_lane_x(j), BOX]]), k)
             lines = (c if j == 0 else s, c if j == layout.lanes_in[k] - 1 else n)
@@ -93,7 +100,7 @@ def build_network(layout: Layout) -> RoadNetwork:
             lines = (n if j == 0 else s, c if j == layout.lanes_out[k] - 1 else n)
             net.add_lane(f"il{k}", f"x{k}", StraightLane(a, b, line_types=lines,
                                                          speed_limit=SPEED_LIMIT, priority=1))
-    for k in range(4):
+    for k in layout.arms:
         _connectors(net, layout, k)
     return net
 
@@ -101,20 +108,25 @@ def build_network(layout: Layout) -> RoadNetwork:
 def _connectors(net: RoadNetwork, layout: Layout, k: int) -> None:
     none = (LineType.NONE, LineType.NONE)
     phi = k * np.pi / 2
-    for j in range(layout.lanes_in[k]):
-        a, b = rot(np.array([[_lane_x(j), BOX], [_lane_x(j), -BOX]]), k)
-        net.add_lane(f"ir{k}", f"il{(k + 2) % 4}",
-                     StraightLane(a, b, line_types=none, speed_limit=SPEED_LIMIT, priority=1))
+    if (k + 2) % 4 in layout.arms:
+        for j in range(layout.lanes_in[k]):
+            a, b = rot(np.array([[_lane_x(j), BOX], [_lane_x(j), -BOX]]), k)
+            net.add_lane(f"ir{k}", f"il{(k + 2) % 4}",
+                         StraightLane(a, b, line_types=none, speed_limit=SPEED_LIMIT,
+                                      priority=1))
     left_c = rot(np.array([[-BOX, BOX]]), k)[0]
-    net.add_lane(f"ir{k}", f"il{(k + 1) % 4}",
-                 CircularLane(left_c, BOX + _lane_x(0), phi, phi - np.pi / 2, clockwise=False,
-                              line_types=none, speed_limit=SPEED_LIMIT, priority=1))
+    if (k + 1) % 4 in layout.arms:
+        net.add_lane(f"ir{k}", f"il{(k + 1) % 4}",
+                     CircularLane(left_c, BOX + _lane_x(0), phi, phi - np.pi / 2,
+                                  clockwise=False, line_types=none, speed_limit=SPEED_LIMIT,
+                                  priority=1))
     outer = layout.lanes_in[k] - 1
     right_c = rot(np.array([[BOX, BOX]]), k)[0]
-    net.add_lane(f"ir{k}", f"il{(k + 3) % 4}",
-                 CircularLane(right_c, BOX - _lane_x(outer), phi + np.pi, phi + 1.5 * np.pi,
-                              clockwise=True, line_types=none, speed_limit=SPEED_LIMIT,
-                              priority=1))
+    if (k + 3) % 4 in layout.arms:
+        net.add_lane(f"ir{k}", f"il{(k + 3) % 4}",
+                     CircularLane(right_c, BOX - _lane_x(outer), phi + np.pi,
+                                  phi + 1.5 * np.pi, clockwise=True, line_types=none,
+                                  speed_limit=SPEED_LIMIT, priority=1))
 
 
 def turn_target(arm: int, turn: str) -> int:
