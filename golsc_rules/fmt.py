@@ -26,8 +26,12 @@ class FormatResult:
 
 
 def _same(a: ast.AFile, b: ast.AFile) -> bool:
-    """Same rules (every field, formulas as trees) and the same comments in the same order."""
+    """Same rules (every field, formulas as trees), the same priority declarations and the
+    same comments in the same order."""
     if [c.text for c in a.comments] != [c.text for c in b.comments] or len(a.rules) != len(b.rules):
+        return False
+    if [(p.groups, p.note.value if p.note else None) for p in a.priorities] != \
+            [(p.groups, p.note.value if p.note else None) for p in b.priorities]:
         return False
     for x, y in zip(a.rules, b.rules):
         plain = ("rule_id", "fol")

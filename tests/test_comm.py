@@ -316,7 +316,9 @@ def test_mean_field_fallback_when_patterns_explode(ctx) -> None:  # type: ignore
     assert automatic.approximate and np.allclose(automatic.activation, approx.activation)
     assert approx.approximate and not exact.approximate
     assert np.all((approx.activation >= 0) & (approx.activation <= 1))
-    assert np.allclose(approx.activation, exact.activation, atol=1e-3)
+    # RW-008's exceptions are its priorities' since issue 7 (the higher rules' bodies): the
+    # first-order error measured on this evidence went from under 1e-3 to 1.4e-3
+    assert np.allclose(approx.activation, exact.activation, atol=2e-3)
 
 
 def test_bundled_priors_say_where_they_came_from() -> None:

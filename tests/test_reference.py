@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 
 from golsc_rules import reference
+from golsc_rules.config import load_config
 from golsc_rules.errors import GolscError, Severity
 from golsc_rules.ir.cases import load_cases
 from golsc_rules.ir.corpus import Corpus, load_corpus
@@ -170,7 +171,8 @@ def _codes_of(block: str, code: str, folder: Path, bundled: tuple[Corpus, set[st
               ) -> set[str] | None:
     """The codes a docstring snippet produces, or None for a snippet that is not a whole file:
     a rule file (lint, then its rules rendered in English), a vocabulary file (added to the
-    bundled one), a round or a scene (JSON), a test file, or a facts file (for E120)."""
+    bundled one), a round or a scene (JSON), a test file, a pyproject.toml (E160), or a facts
+    file (for E120)."""
     folder.mkdir(parents=True)
     corpus, rule_ids = bundled
     vocab = [corpus_dir() / "vocab"]
@@ -182,6 +184,13 @@ def _codes_of(block: str, code: str, folder: Path, bundled: tuple[Corpus, set[st
     if block.startswith("{"):
         _, diags = parse_scene(Source.of("scene.json", block), corpus.vocabulary)
         return {d.code for d in diags}
+    if block.startswith("[tool.golsc-rules]"):
+        (folder / "pyproject.toml").write_text(block, encoding="utf-8")
+        try:
+            load_config(folder / "pyproject.toml")
+        except GolscError as exc:
+            return {d.code for d in exc.diagnostics}
+        return set()
     if block.startswith("test "):
         (folder / "x.tests").write_text(block, encoding="utf-8")
         _, diags = load_cases([folder], corpus.vocabulary, corpus.english, rule_ids)

@@ -11,6 +11,8 @@ import typer
 
 from golsc_rules.cli.common import (
     EXIT_USAGE,
+    ExtendRulesOpt,
+    ExtendVocabOpt,
     RulesOpt,
     VocabOpt,
     load_corpus_or_exit,
@@ -36,18 +38,20 @@ def closure(facts: Annotated[Path, typer.Option("--facts", help="A scene file (J
                                                 "entities and observed facts.")],
             output_format: Annotated[ClosureFormat, typer.Option(
                 "--format", help="Output format.")] = ClosureFormat.text,
-            rules: RulesOpt = None, vocab: VocabOpt = None) -> None:
+            rules: RulesOpt = None, vocab: VocabOpt = None,
+            extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """Every atom the rules derive in a scene, each with one derivation."""
     from golsc_rules.closure import compile_program
 
-    corpus = load_corpus_or_exit(rules, vocab)
+    corpus = load_corpus_or_exit(rules, vocab, (), extend_rules, extend_vocab)
     scene = load_scene_or_exit(facts, corpus)
     try:
         engine = compile_program(corpus)
     except GolscError as exc:
         print_diagnostics(exc.diagnostics)
         raise typer.Exit(EXIT_USAGE) from None  # the rules cannot be used: bad input
-    derivations = engine.closure(scene).derivations()
+    result = engine.closure(scene)
+    derivations = result.derivations()
     if output_format is ClosureFormat.json:
         typer.echo(json.dumps([_json(engine, d) for d in derivations], indent=2))
         return
@@ -56,6 +60,9 @@ def closure(facts: Annotated[Path, typer.Option("--facts", help="A scene file (J
         typer.echo(f"  by {d.rule_id}: {', '.join(map(str, d.premises))}")
         for a in d.absent:
             typer.echo(f"  unless (none known): {engine.exception_text(a)}")
+    for f in result.defeats():  # what the priorities took away (docs/semantics.md)
+        typer.echo(f"not derived: {f}")
+        typer.echo(f"  {f.rule_id}'s premises: {', '.join(map(str, f.premises))}")
     typer.echo(f"{plural(len(derivations), 'derived atom')}")
 
 
@@ -69,7 +76,8 @@ def export(to: Annotated[str, typer.Option(
     "--facts, smtlib and tptp give the ground completion over the scene (docs/exports.md).")],
            rules: RulesOpt = None, vocab: VocabOpt = None,
            facts: Annotated[Optional[Path], typer.Option(
-               "--facts", help="Also export this scene's facts.")] = None) -> None:
+               "--facts", help="Also export this scene's facts.")] = None,
+           extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """Write the rules (and a scene) in another tool's language, to standard output."""
     from golsc_rules.export import EXPORTERS
 
@@ -77,7 +85,7 @@ def export(to: Annotated[str, typer.Option(
         typer.echo(f"error: unknown export format {to!r}", err=True)
         typer.echo(f"  help: the formats are: {', '.join(sorted(EXPORTERS))}", err=True)
         raise typer.Exit(EXIT_USAGE)
-    corpus = load_corpus_or_exit(rules, vocab)
+    corpus = load_corpus_or_exit(rules, vocab, (), extend_rules, extend_vocab)
     scene = load_scene_or_exit(facts, corpus) if facts is not None else None
     try:
         text = EXPORTERS[to](corpus, scene)

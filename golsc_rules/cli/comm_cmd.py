@@ -11,6 +11,8 @@ import typer
 
 from golsc_rules.cli.common import (
     EXIT_USAGE,
+    ExtendRulesOpt,
+    ExtendVocabOpt,
     RulesOpt,
     VocabOpt,
     load_corpus_or_exit,
@@ -100,12 +102,13 @@ def score(round_file: Annotated[Path, typer.Argument(help="A round file (JSON)."
           family: FamilyOpt = Family.activation, output_format: FormatOpt = Fmt.text,
           top: Annotated[int, typer.Option("--top", help="Hypotheses and gains shown "
                                            "in text (all in JSON).")] = 15,
-          rules: RulesOpt = None, vocab: VocabOpt = None) -> None:
+          rules: RulesOpt = None, vocab: VocabOpt = None,
+          extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """Rule relevance for one vehicle's view, each candidate's gain, and the chosen message."""
     from golsc_rules.comm.round import make_context
     from golsc_rules.comm.score import score_vehicle
 
-    corpus = load_corpus_or_exit(rules, vocab)
+    corpus = load_corpus_or_exit(rules, vocab, (), extend_rules, extend_vocab)
     rnd = load_round_or_exit(round_file, corpus)
     who = vehicle or rnd.vehicles[0]
     if who not in rnd.vehicles:
@@ -167,11 +170,12 @@ def round_(round_file: Annotated[Path, typer.Argument(help="A round file (JSON).
            objective: ObjectiveOpt = Objective.shortfall,
            prior: PriorOpt = PriorName.symmetric, priors: PriorsOpt = None,
            family: FamilyOpt = Family.activation, output_format: FormatOpt = Fmt.text,
-           rules: RulesOpt = None, vocab: VocabOpt = None) -> None:
+           rules: RulesOpt = None, vocab: VocabOpt = None,
+           extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """One round: uplinks, fusion and closure at the roadside unit, downlinks, local closures."""
     from golsc_rules.comm.round import make_context, run_round
 
-    corpus = load_corpus_or_exit(rules, vocab)
+    corpus = load_corpus_or_exit(rules, vocab, (), extend_rules, extend_vocab)
     rnd = load_round_or_exit(round_file, corpus)
     rep = run_round(make_context(corpus), rnd, strategy.value, budget, seed,
                     _options(objective, prior, priors, family))
@@ -212,13 +216,14 @@ def round_json(rep: Any) -> dict:
 def calibrate(round_files: Annotated[list[Path], typer.Argument(help="Recorded round files.")],
               output: Annotated[Path, typer.Option("-o", "--output", help="The priors file "
                                                    "to write.")],
-              rules: RulesOpt = None, vocab: VocabOpt = None) -> None:
+              rules: RulesOpt = None, vocab: VocabOpt = None,
+              extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """Per-predicate base rates from recorded rounds, for `--prior calibrated`."""
     from golsc_rules.closure.engine import compile_program
     from golsc_rules.comm.calibrate import base_rates, priors_json
     from golsc_rules.inductive.model import Prior
 
-    corpus = load_corpus_or_exit(rules, vocab)
+    corpus = load_corpus_or_exit(rules, vocab, (), extend_rules, extend_vocab)
     paths = sorted(round_files)
     rounds = [load_round_or_exit(p, corpus) for p in paths]
     try:

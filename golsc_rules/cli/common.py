@@ -1,5 +1,6 @@
-"""What the commands share: exit codes, the --rules/--vocab options, printing diagnostics with
-their source lines, and loading a corpus or a scene or exiting with the right code."""
+"""What the commands share: exit codes, the --rules/--vocab/--extend-* options, the project
+configuration (golsc_rules/config.py), printing diagnostics with their source lines, and
+loading a corpus or a scene or exiting with the right code."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import typer
 from golsc_rules.errors import Diagnostic, GolscError, Severity, error
 
 if TYPE_CHECKING:
+    from golsc_rules.config import Config, CorpusChoice
     from golsc_rules.ir.corpus import Corpus
     from golsc_rules.ir.rounds import Round
     from golsc_rules.ir.scene import Scene
@@ -23,10 +25,87 @@ EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
 T = TypeVar("T")
 
 RulesOpt = Annotated[Optional[list[Path]], typer.Option(
-    "--rules", help="Rule files or folders (default: the bundled corpus).", show_default=False)]
+    "--rules", help="Rule files or folders, instead of the configured or bundled corpus.",
+    show_default=False)]
 VocabOpt = Annotated[Optional[list[Path]], typer.Option(
-    "--vocab", help="Vocabulary files or folders (default: those found with the rules, else the "
-    "bundled vocabulary).", show_default=False)]
+    "--vocab", help="Vocabulary files or folders (default: the configured ones, else those found "
+    "with the rules, else the bundled vocabulary).", show_default=False)]
+ExtendRulesOpt = Annotated[Optional[list[Path]], typer.Option(
+    "--extend-rules", help="Rule files or folders added to the corpus (the configured or "
+    "bundled one), to check or use them together.", show_default=False)]
+ExtendVocabOpt = Annotated[Optional[list[Path]], typer.Option(
+    "--extend-vocab", help="Vocabulary files or folders added to the corpus's vocabulary.",
+    show_default=False)]
+
+SMALL_CORPUS = 10  # [rules] fewer, without the bundled corpus, and a corpus check means little
+
+# Per invocation, set by the main callback: --verbose, --config FILE, --isolated, and the
+# configuration once found.
+SESSION: dict[str, object] = {"verbose": False, "config_file": None, "isolated": False,
+                              "config": None}
+
+
+def session_config() -> Config:
+    """The project configuration (found from the working folder up, or --config), read once
+    per invocation; a mistake in it is bad input: exit 2, located."""
+    from golsc_rules.config import Config, discover, load_config
+
+    found = SESSION.get("config")
+    if isinstance(found, Config):
+        return found
+    given = SESSION.get("config_file")
+    try:
+        if SESSION.get("isolated"):
+            config = Config()
+        elif isinstance(given, Path):
+            if not given.is_file():
+                usage_error(f"no such config file: {given}", "check the path given to --config")
+            config = load_config(given)
+        else:
+            config = discover()
+    except GolscError as exc:
+        print_diagnostics(exc.diagnostics)
+        raise typer.Exit(EXIT_USAGE) from None
+    SESSION["config"] = config
+    return config
+
+
+def corpus_choice(rules: Optional[list[Path]], vocab: Optional[list[Path]],
+                  extend_rules: Optional[list[Path]] = None,
+                  extend_vocab: Optional[list[Path]] = None) -> CorpusChoice:
+    """The rule and vocabulary paths a command reads: its options over the configuration."""
+    from golsc_rules.config import choose_corpus
+
+    missing = [p for p in [*(extend_rules or []), *(extend_vocab or [])] if not p.exists()]
+    if missing:
+        print_diagnostics([error("E110", f"no such file or folder: {p}", None, "check the path")
+                           for p in missing])
+        raise typer.Exit(EXIT_USAGE)
+    return choose_corpus(session_config(), rules, vocab, extend_rules, extend_vocab)
+
+
+def say_corpus(choice: CorpusChoice, corpus: Corpus | None = None) -> None:
+    """Under --verbose: one line on stderr naming what was read (and the config file)."""
+    if not SESSION.get("verbose"):
+        return
+    from golsc_rules.ir.cache import last_outcome
+
+    how = {"hit": "from the cache", "miss": "parsed, now cached", "off": "parsed, cache off",
+           "uncacheable": "parsed"}.get(last_outcome(), "parsed")
+    size = f"{plural(len(corpus.rules), 'rule')} ({how}); " if corpus else ""
+    typer.echo(f"corpus: {size}{choice.origin}", err=True)
+
+
+def warn_small_corpus(choice: CorpusChoice, corpus: Corpus, what: str) -> None:
+    """A check on a handful of rules without the bundled corpus decides nothing about the
+    corpus: say so, and how to check them against it (stderr; not a failure)."""
+    if choice.bundled or len(corpus.rules) >= SMALL_CORPUS:
+        return
+    n = plural(len(corpus.rules), "rule")
+    typer.echo(f"warning: {what} {n} on {'its' if len(corpus.rules) == 1 else 'their'} own, "
+               "not against the bundled corpus", err=True)
+    typer.echo("  help: `--extend-rules FILE` adds rule files to the bundled corpus instead of "
+               "replacing it (docs/cli.md)", err=True)
 
 
 def source_lookup(corpus: Corpus | None = None, sources: dict[str, Source] | None = None
@@ -76,17 +155,26 @@ def usage_error(message: str, help_: str = "") -> NoReturn:
 
 
 def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]],
-                        tolerated: Collection[str] = ()) -> Corpus:
+                        tolerated: Collection[str] = (),
+                        extend_rules: Optional[list[Path]] = None,
+                        extend_vocab: Optional[list[Path]] = None,
+                        small_check: str = "") -> Corpus:
     """The corpus, or exit 2 (bad input, docs/cli.md) for unreadable paths and for errors in
     the rules or the vocabulary, shown with their source lines. Only `lint` reports such
-    errors as findings; for every other command the corpus is an input it cannot use."""
+    errors as findings; for every other command the corpus is an input it cannot use.
+    `small_check` names a corpus check, for the small-corpus warning."""
     from golsc_rules.ir.corpus import load_corpus
 
+    choice = corpus_choice(rules, vocab, extend_rules, extend_vocab)
     try:
-        corpus, diags = load_corpus(rules, vocab)
+        corpus, diags = load_corpus(choice.rule_paths(), choice.vocab_paths())
     except GolscError as exc:
+        say_corpus(choice)
         print_diagnostics(exc.diagnostics)
         raise typer.Exit(EXIT_USAGE) from None
+    say_corpus(choice, corpus)
+    if small_check:
+        warn_small_corpus(choice, corpus, small_check)
     errors = [d for d in diags if d.severity == Severity.ERROR and d.code not in tolerated]
     if errors:
         n = len(errors)
@@ -97,14 +185,22 @@ def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]]
     return corpus
 
 
-def load_vocabulary_or_exit(vocab: Optional[list[Path]]) -> tuple[Vocabulary, EnglishGrammar]:
-    """The vocabulary files given (default: the bundled ones) and their English grammar, or
-    exit 2 with the vocabulary's errors: for commands that need no rules (`facts`)."""
+def load_vocabulary_or_exit(vocab: Optional[list[Path]],
+                            extend_vocab: Optional[list[Path]] = None
+                            ) -> tuple[Vocabulary, EnglishGrammar]:
+    """The vocabulary files given (default: the configured ones, else the bundled ones) and
+    their English grammar, or exit 2 with the vocabulary's errors: for commands that need no
+    rules (`facts`)."""
     from golsc_rules.ir.corpus import display_path, find_files
     from golsc_rules.ir.vocabulary import build_vocabulary
     from golsc_rules.resources import corpus_dir
     from golsc_rules.syntax.english import build_english
 
+    choice = corpus_choice(None, vocab, None, extend_vocab)
+    say_corpus(choice)
+    vocab = choice.vocab_paths()
+    if vocab is None and choice.rules is not None:  # the configured corpus's own vocabulary
+        vocab = find_files(list(choice.rules), ".vocab") or None
     missing = [p for p in vocab or [] if not p.exists()]
     files = find_files(vocab or [corpus_dir()], ".vocab")
     if missing or not files:
@@ -125,6 +221,16 @@ def load_vocabulary_or_exit(vocab: Optional[list[Path]]) -> tuple[Vocabulary, En
         print_diagnostics(errors)
         raise typer.Exit(EXIT_USAGE)
     return vocabulary, english
+
+
+def configured_rule_paths() -> list[Path]:
+    """The rule paths of the configuration (corpus and extend-corpus), else the bundled
+    corpus: what `lint` and `fmt` read when given no paths."""
+    from golsc_rules.resources import corpus_dir
+
+    config = session_config()
+    return [*(config.corpus or ([] if config.extend_corpus else [corpus_dir()])),
+            *config.extend_corpus]
 
 
 def load_scene_or_exit(path: Path, corpus: Corpus) -> Scene:

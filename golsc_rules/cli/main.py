@@ -16,8 +16,17 @@ from golsc_rules.cli.common import (
     EXIT_CLEAN,
     EXIT_FINDINGS,
     EXIT_USAGE,
+    SESSION,
+    ExtendRulesOpt,
+    ExtendVocabOpt,
+    RulesOpt,
+    VocabOpt,
+    configured_rule_paths,
+    corpus_choice,
     load_corpus_or_exit,
     plural,
+    say_corpus,
+    session_config,
     source_lookup,
 )
 from golsc_rules.errors import GolscError
@@ -46,10 +55,8 @@ class RuleForm(str, Enum):
 
 
 PathsArg = Annotated[Optional[list[Path]], typer.Argument(
-    help="Rule files or folders (default: the bundled California corpus).", show_default=False)]
-VocabOpt = Annotated[Optional[list[Path]], typer.Option(
-    "--vocab", help="Vocabulary files or folders (default: those found with the rules, else the "
-    "bundled vocabulary).", show_default=False)]
+    help="Rule files or folders (default: the configured corpus, else the bundled California "
+    "corpus).", show_default=False)]
 
 
 def _fail(exc: GolscError, code: int = EXIT_USAGE) -> None:
@@ -84,15 +91,31 @@ def _print_version(value: bool) -> None:
 def main(debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of internal "
                                              "errors.")] = False,
          version: Annotated[bool, typer.Option("--version", help="Print the version.",
-                                               callback=_print_version, is_eager=True)] = False
+                                               callback=_print_version, is_eager=True)] = False,
+         verbose: Annotated[bool, typer.Option("--verbose", help="Say on standard error which "
+                                               "corpus and config file a command read.")]
+         = False,
+         config: Annotated[Optional[Path], typer.Option(
+             "--config", help="Read this golsc-rules.toml or pyproject.toml instead of "
+             "looking for one from the working folder up.", show_default=False)] = None,
+         isolated: Annotated[bool, typer.Option("--isolated", help="Read no config file.")]
+         = False,
+         no_cache: Annotated[bool, typer.Option("--no-cache", help="Parse the corpus again "
+                                                "instead of reading the user cache (also "
+                                                "GOLSC_RULES_NO_CACHE=1).")] = False
          ) -> None:
     """golsc-rules: rules in FOL or structured English, checked and used."""
+    from golsc_rules.ir import cache
+
     _STATE["debug"] = debug
+    SESSION.update(verbose=verbose, config_file=config, isolated=isolated, config=None)
+    cache.set_enabled(not no_cache)
     del version
 
 
 @app.command()
-def lint(paths: PathsArg = None, vocab: VocabOpt = None,
+def lint(paths: PathsArg = None, vocab: VocabOpt = None, extend_rules: ExtendRulesOpt = None,
+         extend_vocab: ExtendVocabOpt = None,
          select: Annotated[Optional[list[str]], typer.Option(
              "--select", help="Report only these codes or prefixes (comma-separated).")] = None,
          ignore: Annotated[Optional[list[str]], typer.Option(
@@ -102,16 +125,25 @@ def lint(paths: PathsArg = None, vocab: VocabOpt = None,
          deep: Annotated[bool, typer.Option("--deep", help="Also run the checks that need Z3.")]
          = False) -> None:
     """Check rule files: syntax, vocabulary, sorts, variables, citations. Exit 1 on findings."""
-    sel, ign = _split(select), _split(ignore)
+    config = session_config()
+    sel = _split(select) if select is not None else list(config.select or ())
+    ign = _split(ignore) if ignore is not None else list(config.ignore or ())
     bad = unknown_selectors(sel + ign)
     if bad:
         typer.echo(f"error: unknown lint code or prefix: {', '.join(bad)}", err=True)
         typer.echo("  help: `golsc-rules rules` lists the codes", err=True)
         raise typer.Exit(EXIT_USAGE)
+    choice = corpus_choice(paths, vocab, extend_rules, extend_vocab)
     try:
-        result = run_lint(paths, vocab, sel, ign, deep)
+        result = run_lint(choice.rule_paths(), choice.vocab_paths(), sel, ign, deep)
     except GolscError as exc:
+        say_corpus(choice)
         _fail(exc)
+    say_corpus(choice, result.corpus)
+    if config.per_file_ignores:
+        kept = (d for d in result.diagnostics
+                if not config.ignored(d.code, d.span.path if d.span else None))
+        result = type(result)(result.corpus, tuple(kept))
     diags = result.diagnostics
     if output_format is LintFormat.text:
         lookup = result.corpus.source
@@ -140,9 +172,8 @@ def fmt(paths: PathsArg = None,
     """Rewrite rule files in the canonical layout (atomically, only if the rules stay the same)."""
     from golsc_rules.fmt import format_path, write_atomically
     from golsc_rules.ir.corpus import display_path, find_files
-    from golsc_rules.resources import corpus_dir
 
-    targets = find_files(paths or [corpus_dir()], ".rules")
+    targets = find_files(paths or configured_rule_paths(), ".rules")
     for p in paths or []:
         if not p.exists():
             _fail(GolscError(_usage(f"no such file or folder: {p}")))
@@ -182,14 +213,14 @@ def _usage(message: str):  # type: ignore[no-untyped-def]
 def show(rule_id: Annotated[str, typer.Argument(help="A rule id, e.g. RW-008.")],
          as_: Annotated[RuleForm, typer.Option("--as", help="How to print the rule.")]
          = RuleForm.fol,
-         paths: Annotated[Optional[list[Path]], typer.Option(
-             "--rules", help="Rule files or folders (default: the bundled corpus).")] = None,
-         vocab: VocabOpt = None) -> None:
+         paths: RulesOpt = None, vocab: VocabOpt = None, extend_rules: ExtendRulesOpt = None,
+         extend_vocab: ExtendVocabOpt = None) -> None:
     """Print one rule in FOL, in structured English, or as JSON."""
     from golsc_rules.render.english import rule_sentence
     from golsc_rules.render.fol import rule_text
 
-    corpus = load_corpus_or_exit(paths, vocab)  # read, not linted: errors exit 2
+    # read, not linted: errors exit 2
+    corpus = load_corpus_or_exit(paths, vocab, (), extend_rules, extend_vocab)
     rule = corpus.rule(rule_id)
     if rule is None:
         import difflib
@@ -232,11 +263,11 @@ def _rule_json(rule, english):  # type: ignore[no-untyped-def]
 def list_rules(section: Annotated[Optional[str], typer.Option(
                    "--section", help="Only rules whose handbook citation starts with this "
                    "(case-insensitive).")] = None,
-               paths: Annotated[Optional[list[Path]], typer.Option(
-                   "--rules", help="Rule files or folders (default: the bundled corpus).")]
-               = None, vocab: VocabOpt = None) -> None:
+               paths: RulesOpt = None, vocab: VocabOpt = None,
+               extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """List the rules: id, modality, title and handbook section."""
-    corpus = load_corpus_or_exit(paths, vocab)  # read, not linted: errors exit 2
+    # read, not linted: errors exit 2
+    corpus = load_corpus_or_exit(paths, vocab, (), extend_rules, extend_vocab)
     rules = [r for r in corpus.rules
              if section is None or r.citation.handbook.lower().startswith(section.lower())]
     if section is not None and not rules:
@@ -262,7 +293,7 @@ def facts(file: Annotated[Path, typer.Argument(help="A scene description: Englis
           = FactSyntax.english,
           as_: Annotated[RuleForm, typer.Option("--as", help="How to print the facts.")]
           = RuleForm.fol,
-          vocab: VocabOpt = None) -> None:
+          vocab: VocabOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """Parse a scene description into its ground facts (checked against the vocabulary).
     Exit 1 when the description has errors, 2 when it or the vocabulary cannot be read."""
     from golsc_rules.cli.common import load_vocabulary_or_exit
@@ -274,7 +305,7 @@ def facts(file: Annotated[Path, typer.Argument(help="A scene description: Englis
     from golsc_rules.syntax.fol import parse_literals
     from golsc_rules.syntax.source import read_source
 
-    vocabulary, english = load_vocabulary_or_exit(vocab)
+    vocabulary, english = load_vocabulary_or_exit(vocab, extend_vocab)
     try:
         src = read_source(file, display_path(file))
     except GolscError as exc:  # unreadable: bad input, not a finding about the scene

@@ -17,9 +17,12 @@ from golsc_rules.cli.common import (
     EXIT_CLEAN,
     EXIT_FINDINGS,
     EXIT_USAGE,
+    ExtendRulesOpt,
+    ExtendVocabOpt,
     RulesOpt,
     VocabOpt,
     load_corpus_or_exit,
+    session_config,
     usage_error,
 )
 
@@ -54,12 +57,18 @@ def prove(goal: Annotated[str | None, typer.Argument(
               "--rlimit", help="Z3's resource limit per solver call: a budget that gives the "
               "same verdicts on every run and machine (docs/prove.md).",
               show_default=False)] = None,
-          bound: Annotated[int, typer.Option(
-              "--bound", help="Entities in the bounded (ground) encoding.")] = 4,
+          bound: Annotated[int | None, typer.Option(
+              "--bound", help="Entities in the bounded (ground) encoding (default 4).",
+              show_default=False)] = None,
           output_format: Annotated[ProveFormat, typer.Option(
               "--format", help="Output format.")] = ProveFormat.text,
-          rules: RulesOpt = None, vocab: VocabOpt = None) -> None:
+          rules: RulesOpt = None, vocab: VocabOpt = None, extend_rules: ExtendRulesOpt = None,
+          extend_vocab: ExtendVocabOpt = None) -> None:
     """Check the corpus with Z3. Exit 0 when every check passes, 1 on findings or unknowns."""
+    config = session_config()  # the command line's values win over the config file's
+    bound = bound if bound is not None else config.bound or 4
+    if timeout is None and rlimit is None:
+        timeout, rlimit = config.timeout, config.rlimit
     if (timeout is not None and timeout <= 0) or bound < 1 or \
             (rlimit is not None and rlimit < 1):
         usage_error("--timeout must be positive, --rlimit and --bound at least 1")
@@ -67,7 +76,8 @@ def prove(goal: Annotated[str | None, typer.Argument(
 
     if timeout is None:  # a wall clock next to --rlimit would make verdicts vary again
         timeout = DEFAULT_TIMEOUT if rlimit is None else math.inf
-    corpus = load_corpus_or_exit(rules, vocab, _TOLERATED)
+    corpus = load_corpus_or_exit(rules, vocab, _TOLERATED, extend_rules, extend_vocab,
+                                 "" if facts is not None else "checking")
     if facts is not None:
         if rlimit is not None:
             usage_error("--rlimit is for the corpus checks; use --timeout with --facts")
@@ -126,6 +136,8 @@ def _text(report) -> None:  # type: ignore[no-untyped-def]
                    f"{result.encoding}")
         for note in result.notes:
             typer.echo(f"  note: {note}")
+        for r in result.resolved:
+            typer.echo(f"  resolved by priority: {r}")
     word = "passed" if report.passed else ("unknown" if not any(r.findings for r in
                                                                 report.results) else "failed")
     typer.echo(f"{report.rules} rules: {word}")

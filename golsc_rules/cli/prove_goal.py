@@ -102,7 +102,7 @@ def _scene(path: Path, vocab: Vocabulary) -> Scene:
 
 def _program(corpus: Corpus) -> Program:
     try:
-        return lower(corpus.rules, corpus.vocabulary)
+        return lower(corpus.rules, corpus.vocabulary, corpus.priorities.pairs)
     except GolscError as exc:
         raise _BadInput(exc.diagnostics) from None
 

@@ -13,6 +13,8 @@ from golsc_rules.cli.common import (
     EXIT_CLEAN,
     EXIT_FINDINGS,
     EXIT_USAGE,
+    ExtendRulesOpt,
+    ExtendVocabOpt,
     RulesOpt,
     VocabOpt,
     load_corpus_or_exit,
@@ -39,10 +41,11 @@ def _bad_input(diags: list[Diagnostic]) -> None:
     raise typer.Exit(EXIT_USAGE)
 
 
-def _engine(rules: list[Path] | None, vocab: list[Path] | None):  # type: ignore[no-untyped-def]
+def _engine(rules: list[Path] | None, vocab: list[Path] | None,  # type: ignore[no-untyped-def]
+            extend_rules: list[Path] | None = None, extend_vocab: list[Path] | None = None):
     from golsc_rules.closure import compile_program
 
-    corpus = load_corpus_or_exit(rules, vocab)
+    corpus = load_corpus_or_exit(rules, vocab, (), extend_rules, extend_vocab)
     try:
         return corpus, compile_program(corpus)
     except GolscError as exc:
@@ -78,12 +81,13 @@ def test(paths: PathsArg = None, rules: RulesOpt = None, vocab: VocabOpt = None,
          junit: Annotated[Path | None, typer.Option(
              "--junit", help="Also write the results as JUnit XML to this file.")] = None,
          output_format: Annotated[TestFormat, typer.Option(
-             "--format", help="Output format.")] = TestFormat.text) -> None:
+             "--format", help="Output format.")] = TestFormat.text,
+         extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """Run regression cases: a scene, goals that must (`expect`, optionally `by` rules) or must
     not (`reject`) follow. Exit 0 all pass, 1 a failure, 2 bad input."""
     from golsc_rules.testing import report, run_suite
 
-    corpus, engine = _engine(rules, vocab)
+    corpus, engine = _engine(rules, vocab, extend_rules, extend_vocab)
     cases = _cases(paths, corpus)
     result = run_suite(engine, cases, [r.id for r in corpus.rules])
     if junit is not None:

@@ -35,7 +35,16 @@ from golsc_rules.closure.plan import (
 )
 from golsc_rules.ir.corpus import Corpus
 from golsc_rules.ir.facts import GroundLiteral
-from golsc_rules.ir.program import Clause, Kind, Lit, Program, is_auxiliary, lower
+from golsc_rules.ir.program import (
+    Auxiliary,
+    Clause,
+    Kind,
+    Lit,
+    Program,
+    defeat_text,
+    is_auxiliary,
+    lower,
+)
 from golsc_rules.ir.rules import Rule
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
@@ -53,6 +62,23 @@ class Derivation:
     rule_id: str
     premises: tuple[Lit, ...]
     absent: tuple[Lit, ...]
+
+
+@dataclass(frozen=True)
+class Defeat:
+    """A conclusion a lower rule would draw but a priority defeats: the lower rule's atom and
+    premises, the higher rule and its conclusion that excludes the atom. The atom may still
+    hold, by another rule."""
+
+    atom: Lit
+    rule_id: str
+    premises: tuple[Lit, ...]
+    by: str
+    conclusion: Lit
+
+    def __str__(self) -> str:
+        return (f"{self.atom} by {self.rule_id}: defeated by {self.by}, which concludes "
+                f"{self.conclusion} (priority {self.by} > {self.rule_id})")
 
 
 def to_key(args: tuple[str, ...]) -> Key:
@@ -140,6 +166,28 @@ class _State:
         out.by_pred = {p: list(v) for p, v in self.by_pred.items()}
         out.owned = set()
         return out
+
+
+def _bindings(state: _State, body: tuple[Lit, ...], env: dict[str, str]
+              ) -> Iterator[dict[str, str]]:
+    """Every binding that makes the body hold in a complete state (a plain nested-loop join,
+    positive literals first: for explanations, not for the closure itself)."""
+    order = sorted(body, key=lambda b: b.naf)
+    if not order:
+        yield env
+        return
+    first, rest = order[0], tuple(order[1:])
+    rel = state.R.get(first.name, {})
+    if first.naf or all(a in env for a in first.args):
+        holds = to_key(tuple(env[a] for a in first.args)) in rel
+        if holds != first.naf:
+            yield from _bindings(state, rest, env)
+        return
+    arity = len(first.args)
+    for key in list(rel):
+        new = dict(env)
+        if all(new.setdefault(a, v) == v for a, v in zip(first.args, from_key(key, arity))):
+            yield from _bindings(state, rest, new)
 
 
 def _fill(index: dict, keys: Iterable, arity: int, positions: tuple[int, ...]) -> None:
@@ -256,6 +304,40 @@ class Closure:
         return Derivation(Lit(lit.pred, lit.args, Kind.DERIVED), clause.rule_id,
                           tuple(g for g in ground if not g.naf), tuple(g for g in ground if g.naf))
 
+    def defeats(self) -> tuple[Defeat, ...]:
+        """Every conclusion a priority defeats in this closure: for each lower rule's clause
+        whose body holds but for a defeat, one record per higher rule that fires. Sorted."""
+        program = self.engine.program
+        defeating = {a.name: a for a in program.auxiliaries if a.defeater is not None}
+        if not defeating:
+            return ()
+        state = self._complete()
+        out: set[Defeat] = set()
+        for clause in program.clauses:
+            blockers = [b for b in clause.body if b.naf and b.pred in defeating]
+            if not blockers or is_auxiliary(clause.head.pred):
+                continue
+            rest = tuple(b for b in clause.body if b not in blockers)
+            for env in _bindings(state, rest, {}):
+                for b in blockers:
+                    args = tuple(env[a] for a in b.args)
+                    if to_key(args) in state.R.get(b.pred, ()):
+                        out.add(self._defeat(clause, env, defeating[b.pred], args))
+        return tuple(sorted(out, key=lambda d: (str(d.atom), d.rule_id, d.by,
+                                                str(d.conclusion))))
+
+    @staticmethod
+    def _defeat(clause: Clause, env: dict[str, str], aux: Auxiliary, args: tuple[str, ...]
+                ) -> Defeat:
+        ground = Lit(clause.head.pred, tuple(env[a] for a in clause.head.args), Kind.DERIVED)
+        premises = tuple(Lit(b.pred, tuple(env[a] for a in b.args), b.kind)
+                         for b in clause.body if not b.naf)
+        local = dict(zip(aux.args, args))
+        c = aux.conclusion
+        assert c is not None and aux.defeater is not None
+        conclusion = Lit(c.pred, tuple(local.get(a, a) for a in c.args), Kind.DERIVED)
+        return Defeat(ground, clause.rule_id, premises, aux.defeater, conclusion)
+
     def subjects_by_rule(self) -> dict[str, set[str]]:
         """rule id -> the first arguments of the derived atoms whose kept derivation is by
         one of its clauses (`GIVEN` for atoms given as facts): what `derivations` says of
@@ -346,10 +428,13 @@ class Engine:
 
     def exception_text(self, absent: Lit) -> str:
         """What an absent exception auxiliary stands for, on its entities:
-        `InsideIntersection(v1) | exists y_1. Directs(y_1, v1)`."""
+        `InsideIntersection(v1) | exists y_1. Directs(y_1, v1)`, or for a priority's,
+        `SH-013 concludes MustYield(m1, v1) (priority SH-013 > LN-021)`."""
         aux = self.program.auxiliary(absent.pred)
         if aux is None:
             return str(absent)
+        if aux.defeater is not None:
+            return defeat_text(aux, absent.args)
         env = dict(zip(aux.args, absent.args))
         parts = []
         for conj in aux.disjuncts:
@@ -695,7 +780,8 @@ def compile_program(source: Corpus | Iterable[Rule] | Program,
     """Lower and prepare a corpus, rules or a program once; closures then reuse its plans."""
     with _collector_paused():  # thousands of acyclic objects (see `_collector_paused`)
         if isinstance(source, Corpus):
-            return Engine(lower(source.rules, source.vocabulary), source.vocabulary)
+            return Engine(lower(source.rules, source.vocabulary, source.priorities.pairs),
+                          source.vocabulary)
         if isinstance(source, Program):
             return Engine(source, vocab)
         return Engine(lower(list(source), vocab), vocab)

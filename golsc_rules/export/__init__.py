@@ -19,7 +19,7 @@ def export_asp(corpus: Corpus, scene: Scene | None = None) -> str:
     from golsc_rules.export import asp
     from golsc_rules.ir.program import lower
 
-    return asp.export(lower(corpus.rules, corpus.vocabulary), scene)
+    return asp.export(lower(corpus.rules, corpus.vocabulary, corpus.priorities.pairs), scene)
 
 
 def export_smtlib(corpus: Corpus, scene: Scene | None = None) -> str:
@@ -27,7 +27,8 @@ def export_smtlib(corpus: Corpus, scene: Scene | None = None) -> str:
     from golsc_rules.export import smtlib
     from golsc_rules.ir.program import lower
 
-    return smtlib.export(lower(corpus.rules, corpus.vocabulary), corpus.vocabulary, scene)
+    program = lower(corpus.rules, corpus.vocabulary, corpus.priorities.pairs)
+    return smtlib.export(program, corpus.vocabulary, scene)
 
 
 def export_tptp(corpus: Corpus, scene: Scene | None = None) -> str:
@@ -35,7 +36,8 @@ def export_tptp(corpus: Corpus, scene: Scene | None = None) -> str:
     from golsc_rules.export import tptp
     from golsc_rules.ir.program import lower
 
-    return tptp.export(lower(corpus.rules, corpus.vocabulary), corpus.vocabulary, scene)
+    program = lower(corpus.rules, corpus.vocabulary, corpus.priorities.pairs)
+    return tptp.export(program, corpus.vocabulary, scene)
 
 
 EXPORTERS: dict[str, Exporter] = {

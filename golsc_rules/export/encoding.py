@@ -15,7 +15,7 @@
 from __future__ import annotations
 
 from collections import defaultdict
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 from golsc_rules.ir.program import Clause, Kind, Lit, Program
@@ -119,6 +119,16 @@ class GroundProgram:
     defs: tuple[GroundDef, ...]
     derived: tuple[Symbol, ...]
     hidden: frozenset[Symbol]
+
+
+def rules_of(program: Program, pred: str, rule_ids: Sequence[str]) -> str:
+    """The rules behind a definition, for its comment; a priority's auxiliary says which rule
+    it defeats: `SH-013 (priority over LN-021)`."""
+    aux = program.auxiliary(pred)
+    names = ", ".join(dict.fromkeys(rule_ids)) or "no rule"
+    if aux is not None and aux.defeater is not None:
+        return f"{names} (priority over {aux.rule_id})"
+    return names
 
 
 def ground(program: Program, scene: Scene) -> GroundProgram:

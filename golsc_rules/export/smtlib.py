@@ -13,6 +13,7 @@ import re
 from collections.abc import Sequence
 
 from golsc_rules.export.encoding import (
+    rules_of,
     Case,
     Definition,
     GroundDef,
@@ -62,7 +63,7 @@ def rules_text(program: Program, vocab: Vocabulary | None) -> str:
     lines.append("; derived predicates, lowest stratum first")
     lines += [_declare(d.pred, len(d.params)) for d in defs]
     for i, d in enumerate(defs, 1):
-        rules = ", ".join(dict.fromkeys(c.rule_id for c in d.cases)) or "no rule"
+        rules = rules_of(program, d.pred, [c.rule_id for c in d.cases])
         lines.append(f"; {d.pred}: {rules}")
         lines.append(f"(assert (! {_definition(d)} :named def_{i}))")
     return "\n".join(lines) + "\n"

@@ -16,6 +16,7 @@ import re
 from collections.abc import Sequence
 
 from golsc_rules.export.encoding import (
+    rules_of,
     Case,
     Definition,
     GroundDef,
@@ -80,7 +81,7 @@ def rules_text(program: Program, vocab: Vocabulary | None) -> str:
     if vocab is not None:
         lines += _sort_axioms(vocab)
     for i, d in enumerate(completion(program), 1):
-        rules = ", ".join(dict.fromkeys(c.rule_id for c in d.cases)) or "no rule"
+        rules = rules_of(program, d.pred, [c.rule_id for c in d.cases])
         lines.append(f"% {d.pred}: {rules}")
         lines.append(f"fof(def_{i}, axiom, {_definition(d)}).")
     return "\n".join(lines) + "\n"

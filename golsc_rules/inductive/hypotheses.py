@@ -131,7 +131,10 @@ def _exceptions(c: Clause, pos: dict[str, int], program: Program
         if aux is None:
             continue
         env = {formal: pos[actual] for formal, actual in zip(aux.args, naf.args)}
-        for conj in aux.disjuncts:
+        for whole in aux.disjuncts:
+            # a priority's defeat holds where the higher rule fires: its own exceptions (`not`
+            # literals) are outside the pair language, so its body stands for it
+            conj = tuple(lit for lit in whole if not lit.naf)
             local = list(dict.fromkeys(a for lit in conj for a in lit.args if a not in env))
             if len(local) > 1 or (local and not x2_free):
                 lost += 1

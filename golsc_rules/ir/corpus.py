@@ -7,7 +7,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from golsc_rules.errors import Diagnostic, GolscError, error
+from golsc_rules.ir.cache import cached
 from golsc_rules.ir.build import build_rule_logic
+from golsc_rules.ir.priority import Priorities, build_priorities
 from golsc_rules.ir.rules import Citation, Rule, RuleLogic
 from golsc_rules.ir.vocabulary import Vocabulary, build_vocabulary
 from golsc_rules.resources import corpus_dir
@@ -36,6 +38,8 @@ class Corpus:
     ast_rules: tuple[tuple[ast.ARule, RuleFile], ...]
     # the rules brought no vocabulary and use the bundled one: its usage is not theirs to check
     borrowed_vocabulary: bool = False
+    # the `priority` declarations of the rule files (golsc_rules/ir/priority.py)
+    priorities: Priorities = Priorities()
 
     def rule(self, rule_id: str) -> Rule | None:
         return next((r for r in self.rules if r.id == rule_id), None)
@@ -77,6 +81,7 @@ def load_chapters(paths: list[Path]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(chapters))
 
 
+@cached  # a fresh command on unchanged files skips the parsers (ir/cache.py)
 def load_corpus(paths: list[Path] | None = None, vocab_paths: list[Path] | None = None
                 ) -> tuple[Corpus, list[Diagnostic]]:
     """Load rule files and their vocabulary; never raises for problems in the user's files."""
@@ -115,9 +120,13 @@ def load_corpus(paths: list[Path] | None = None, vocab_paths: list[Path] | None 
             diags.extend(rdiags)
             if rule is not None:
                 rules.append(rule)
+    priorities, pdiags = build_priorities(
+        [d for f in files if f.tree is not None for d in f.tree.priorities],
+        [a.rule_id for a, _ in ast_rules])
+    diags.extend(pdiags)
     chapters = load_chapters([p if p.is_dir() else p.parent for p in paths])
     return Corpus(vocab, tuple(rules), tuple(files), chapters, english, tuple(ast_rules),
-                  borrowed), diags
+                  borrowed, priorities), diags
 
 
 def _load_file(path: Path) -> tuple[RuleFile, list[Diagnostic]]:
@@ -134,7 +143,7 @@ def _load_file(path: Path) -> tuple[RuleFile, list[Diagnostic]]:
         tree = parse_rules_file(src)
     except GolscError as exc:
         return RuleFile(name, src, None), exc.diagnostics
-    if not tree.rules:
+    if not tree.rules and not tree.priorities:
         return (RuleFile(name, src, tree),
                 [error("E103", "file holds no rules, only comments", src.span(0, 0),
                        "add a `rule` block, or remove the file")])

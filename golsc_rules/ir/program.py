@@ -44,6 +44,12 @@ How a rule is lowered:
 - ``unless E``: E goes to DNF; its disjuncts are grouped by the rule variables they mention,
   each group defines one auxiliary ``_unless_<RULE>_<n>(those variables)`` (``-`` in the rule
   id becomes ``_``), and each clause of the rule gets ``not _unless_<RULE>_<n>(...)``;
+- priorities (``lower(rules, vocab, priorities)``, the (higher, lower) pairs of
+  `golsc_rules.ir.priority.Priorities`): for a higher rule H, a lower rule L, and heads h of
+  H and l of L that a conclusion exclusion relates, an auxiliary
+  ``_unless_<L>_by_<H>_<n>(l's arguments)`` is defined by H's clauses for h (its body, its
+  own exceptions; variables mapped onto l's arguments), and L's clauses for l get
+  ``not`` it (`Auxiliary.defeater` is H);
 - sort guards (relativisation of the rule's universal variables to their inferred sorts): a
   clause gets a sort-predicate literal ``S(x)`` for a variable ``x`` of inferred sort ``S`` when
   no positive literal of the clause already puts ``x`` in a place of sort ``S`` or below. That
@@ -126,12 +132,18 @@ class Clause:
 
 @dataclass(frozen=True)
 class Auxiliary:
-    """An exception auxiliary: which rule, its parameters, the exception disjuncts it holds."""
+    """An exception auxiliary: which rule, its parameters, the exception disjuncts it holds.
+
+    A priority's auxiliary (``_unless_<LOWER>_by_<HIGHER>_<n>``) has a `defeater`, the higher
+    rule, whose firing its disjuncts are (the higher rule's clauses for one head, exceptions
+    included), and the `conclusion` of the higher rule that defeats the lower one's."""
 
     name: str
     rule_id: str
     args: tuple[str, ...]
     disjuncts: tuple[tuple[Lit, ...], ...]
+    defeater: str | None = None
+    conclusion: Lit | None = None
 
 
 @dataclass(frozen=True)
@@ -336,26 +348,31 @@ def _union(parts: list[list[Conj]]) -> list[Conj]:
     return list(dict.fromkeys(flat))
 
 
-def lower(rules: Iterable[Rule], vocab: Vocabulary | None = None) -> Program:
-    """Lower checked IR rules to a stratified normal program (see the module docstring)."""
+def lower(rules: Iterable[Rule], vocab: Vocabulary | None = None,
+          priorities: Iterable[tuple[str, str]] = ()) -> Program:
+    """Lower checked IR rules to a stratified normal program (see the module docstring);
+    `priorities` are (higher, lower) rule ids, the corpus's relation (`Priorities.pairs`)."""
+    pairs = tuple(sorted(set(priorities)))
     if not gc.isenabled():
-        return _lower(rules, vocab)
+        return _lower(rules, vocab, pairs)
     # Thousands of small acyclic objects: with the cyclic collector on, they set off
     # collections that walk the whole process; reference counting frees them all the same.
     gc.disable()
     try:
-        return _lower(rules, vocab)
+        return _lower(rules, vocab, pairs)
     finally:
         gc.enable()
 
 
-def _lower(rules: Iterable[Rule], vocab: Vocabulary | None) -> Program:
+def _lower(rules: Iterable[Rule], vocab: Vocabulary | None,
+           pairs: tuple[tuple[str, str], ...] = ()) -> Program:
     clauses: list[Clause] = []
     auxiliaries: list[Auxiliary] = []
     diags: list[Diagnostic] = []
     taken: set[str] = set()
     sorts = _Sorts(vocab)
     entries: list[_Entry] = []
+    lowered: dict[str, tuple[Rule, _Entry]] = {}
     for rule in rules:
         try:
             entry = _lower_cached(rule, vocab, taken, sorts)
@@ -363,16 +380,19 @@ def _lower(rules: Iterable[Rule], vocab: Vocabulary | None) -> Program:
             diags.extend(exc.diagnostics)
             continue
         entries.append(entry)
+        lowered.setdefault(rule.id, (rule, entry))
         clauses.extend(entry[0])
         auxiliaries.extend(entry[1])
     if diags:
         raise GolscError(diags)
     # the same entries, in the same order: the program made from them before (same clauses)
-    key = (id(vocab), tuple(map(id, entries)))
+    key = (id(vocab), tuple(map(id, entries)), pairs)
     found = _PROGRAMS.get(key)
     if found is not None and all(a is b for a, b in zip(found[0], entries)):
         return found[1]
-    strata, components = stratify(clauses)
+    if pairs:
+        clauses, auxiliaries = _prioritise(clauses, auxiliaries, lowered, pairs, vocab)
+    strata, components = stratify(clauses, auxiliaries)
     program = Program(tuple(clauses), strata, components, tuple(auxiliaries))
     if len(_PROGRAMS) >= 4:  # a few rule sets at a time; the entries are held, so ids stay theirs
         del _PROGRAMS[next(iter(_PROGRAMS))]
@@ -457,8 +477,9 @@ def _remember(key: tuple[int, int], rule: Rule, vocab: Vocabulary | None, entry:
 
 
 _REFS: dict[tuple[int, int], tuple[weakref.ref, weakref.ref | None]] = {}
-# whole programs by the entries they were made of (`_lower`)
-_PROGRAMS: dict[tuple[int, tuple[int, ...]], tuple[tuple[_Entry, ...], Program]] = {}
+# whole programs by the entries they were made of and the priorities (`_lower`)
+_PROGRAMS: dict[tuple[int, tuple[int, ...], tuple[tuple[str, str], ...]],
+                tuple[tuple[_Entry, ...], Program]] = {}
 
 
 def clear_cache() -> None:
@@ -547,10 +568,84 @@ def _unbound(rule: Rule, var: str) -> Diagnostic:
                  rule.span, f"mention '{var}' in every alternative of the condition")
 
 
+# ---- priorities -------------------------------------------------------------------------------
+def defeat_name(lower_id: str, higher_id: str, n: int) -> str:
+    """``_unless_<LOWER>_by_<HIGHER>_<n>``: never the name of a rule's own exception."""
+    safe = re.compile(r"[^A-Za-z0-9]")
+    return f"{UNLESS_PREFIX}{safe.sub('_', lower_id)}_by_{safe.sub('_', higher_id)}_{n}"
+
+
+def _prioritise(clauses: list[Clause], auxiliaries: list[Auxiliary],
+                lowered: dict[str, tuple[Rule, _Entry]], pairs: tuple[tuple[str, str], ...],
+                vocab: Vocabulary | None) -> tuple[list[Clause], list[Auxiliary]]:
+    """The program with each priority's defeats: for a higher rule H and a lower rule L whose
+    heads h and l are exclusive on some instance, an auxiliary holds where H's clauses for h
+    fire (mapped onto l's arguments), and L's clauses for l get `not` that auxiliary. The
+    auxiliary reads H's body and H's own exceptions only, never its own defeats, so the
+    program stays stratified whenever H's body does not depend on what L concludes."""
+    from golsc_rules.ir.priority import defeats  # priority.py reads the IR rules
+
+    extra: dict[tuple[str, str, tuple[str, ...]], list[Lit]] = {}  # (L, head, args) -> nafs
+    new_clauses: list[Clause] = []
+    new_aux: list[Auxiliary] = []
+    for hi, lo in pairs:
+        if hi not in lowered or lo not in lowered or hi == lo:
+            continue
+        (high, (high_clauses, _)), (low, _) = lowered[hi], lowered[lo]
+        for n, d in enumerate(defeats(high, low, vocab), 1):
+            name = defeat_name(lo, hi, n)
+            mapping = dict(d.mapping)
+            covered = {mapping[v] for v in d.high.atom.args}
+            args = tuple(a for a in dict.fromkeys(d.low.atom.args) if a in covered)
+            own = [c for c in high_clauses
+                   if c.head.pred == d.high.name and c.head.args == d.high.atom.args]
+            bodies = [_renamed_body(c, mapping) for c in own]
+            head = _lit(name, args, Kind.DERIVED, False, d.high.span)
+            new_clauses.extend(_clause(head, b, hi, c.span) for b, c in zip(bodies, own))
+            conclusion = _lit(d.high.name, tuple(mapping[a] for a in d.high.atom.args),
+                              Kind.DERIVED)
+            new_aux.append(Auxiliary(name, lo, args, tuple(bodies), hi, conclusion))
+            extra.setdefault((lo, d.low.name, d.low.atom.args), []).append(
+                _lit(name, args, Kind.DERIVED, True, d.low.span))
+    out = [c if (found := extra.get((c.rule_id, c.head.pred, c.head.args))) is None
+           or is_auxiliary(c.head.pred) else _clause(c.head, c.body + tuple(found), c.rule_id,
+                                                     c.span)
+           for c in clauses]
+    return out + new_clauses, auxiliaries + new_aux
+
+
+def defeat_text(aux: Auxiliary, args: tuple[str, ...]) -> str:
+    """What a priority's auxiliary says on its entities:
+    `SH-013 concludes MustYield(m1, v1) (priority SH-013 > LN-021)`."""
+    env = dict(zip(aux.args, args))
+    c = aux.conclusion
+    atom = f"{c.pred}({', '.join(env.get(a, a) for a in c.args)})" if c is not None else "?"
+    return f"{aux.defeater} concludes {atom} (priority {aux.defeater} > {aux.rule_id})"
+
+
+def _renamed_body(c: Clause, mapping: dict[str, str]) -> Conj:
+    """The clause's body with the rule variables mapped, its other variables (renamed
+    `exists`) given names that none of the mapped ones takes."""
+    env = dict(mapping)
+    taken = set(env.values())
+    for v in c.variables:
+        if v not in env:
+            name, k = v, 0
+            while name in taken:
+                k += 1
+                name = f"{v}_{k}"
+            env[v] = name
+            taken.add(name)
+    return tuple(_lit(b.pred, tuple(env[a] for a in b.args), b.kind, b.naf, b.span)
+                 for b in c.body)
+
+
 # ---- stratification ---------------------------------------------------------------------------
-def stratify(clauses: Iterable[Clause]
+def stratify(clauses: Iterable[Clause], auxiliaries: Iterable[Auxiliary] = ()
              ) -> tuple[tuple[tuple[str, ...], ...], tuple[tuple[str, ...], ...]]:
-    """(strata, components) of the derived predicates; GolscError on a cycle through `not`."""
+    """(strata, components) of the derived predicates; GolscError on a cycle through `not`
+    (the auxiliaries name the priority behind a cycle through a defeat)."""
+    defeaters = {a.name: a for a in auxiliaries if a.defeater is not None}
     clauses = list(clauses)
     nodes: dict[str, None] = {}
     edges: dict[tuple[str, str], Clause | None] = {}
@@ -572,7 +667,7 @@ def stratify(clauses: Iterable[Clause]
     incoming: dict[int, list[tuple[int, bool]]] = {}
     for (a, b), neg in edges.items():
         if comp_of[a] == comp_of[b] and neg is not None:
-            raise GolscError(_cycle(neg, a, b))
+            raise GolscError(_cycle(neg, a, b, defeaters.get(a)))
         incoming.setdefault(comp_of[b], []).append((comp_of[a], neg is not None))
     for i in range(len(comps)):  # components are in topological order
         level[i] = max((level[j] + int(neg) for j, neg in incoming.get(i, ()) if j != i),
@@ -583,7 +678,13 @@ def stratify(clauses: Iterable[Clause]
     return tuple(tuple(sorted(s)) for s in strata), tuple(tuple(c) for c in comps)
 
 
-def _cycle(clause: Clause, premise: str, conclusion: str) -> Diagnostic:
+def _cycle(clause: Clause, premise: str, conclusion: str, aux: Auxiliary | None = None
+           ) -> Diagnostic:
+    if aux is not None:
+        return error("R414", f"the priority {aux.defeater} > {aux.rule_id} is not stratified: "
+                     f"whether {aux.defeater} fires depends on {conclusion}, which "
+                     f"{aux.rule_id} concludes", clause.span,
+                     f"state {aux.defeater}'s conditions with observables, or drop the priority")
     return error("R414", f"rule {clause.rule_id} concludes {conclusion} unless {premise}, but "
                  f"{premise} depends on {conclusion}: the exception is not stratified",
                  clause.span, "write the exception with observable conditions instead")

@@ -15,7 +15,14 @@ import z3
 from golsc_rules.ir.vocabulary import Pattern, Vocabulary
 from golsc_rules.logic.context import Context
 from golsc_rules.logic.ground import Grounding, Key, all_of, any_of
-from golsc_rules.logic.report import CODES, CheckResult, Finding, Witness, timeout_finding
+from golsc_rules.logic.report import (
+    CODES,
+    CheckResult,
+    Finding,
+    Resolution,
+    Witness,
+    timeout_finding,
+)
 from golsc_rules.logic.solver import Answer, assume, check, cover
 from golsc_rules.logic.theory import Constraint, conclusion_exclusions, derived_heads, empty_sorts
 from golsc_rules.logic.verdict import SZS, Verdict
@@ -35,11 +42,14 @@ class Pair:
 
 
 def conflicts(ctx: Context) -> CheckResult:
-    """Every candidate pair, decided on scenes of up to k entities."""
+    """Every candidate pair, decided on scenes of up to k entities; the pairs that a priority
+    orders and that fire together once the priorities' defeats are ignored are reported apart,
+    as resolved (the defeats make them never conflict)."""
     start = time.perf_counter()
     g = ctx.ground
     pairs = candidate_pairs(ctx)
     goals = _Goals(g)
+    resolved = _resolved(ctx, goals, pairs)
     by_name = {p.name: p for p in pairs}
     used = conclusion_exclusions(ctx.vocab, derived_heads(ctx.program))
     first = check(g.solver, [assume(g.solver, goals.violated(used))]) if pairs else None
@@ -57,9 +67,27 @@ def conflicts(ctx: Context) -> CheckResult:
                 for n, ans in sorted(unknown.items())]
     if first is not None and first.result == "sat" and not met and not unknown:
         unknowns.append(_unexplained(ctx, first.seconds))  # never read as passed
+    apart = len(pairs) - len(met) - len(unknown) - len(resolved)
     return CheckResult("conflicts", len(pairs), tuple(findings), tuple(unknowns),
                        time.perf_counter() - start, _encoding(ctx),
-                       (_note(len(pairs), len(pairs) - len(met) - len(unknown), ctx),))
+                       (_note(len(pairs), apart, len(resolved), ctx),), tuple(resolved))
+
+
+def _resolved(ctx: Context, goals: _Goals, pairs: list[Pair]) -> list[Resolution]:
+    """The ordered pairs that fire together when no priority defeats anything, by order."""
+    order = ctx.corpus.priorities.pairs
+    ordered = {p.name: p for p in pairs
+               if (p.left, p.right) in order or (p.right, p.left) in order}
+    if not ordered:
+        return []
+    formulas = {n: goals.pair(p, applicable=True) for n, p in ordered.items()}
+    met, _never, _unknown = cover(ctx.ground.solver, formulas)
+    out = []
+    for n in sorted(met):
+        p = ordered[n]
+        hi, lo = (p.left, p.right) if (p.left, p.right) in order else (p.right, p.left)
+        out.append(Resolution(hi, lo, str(p.constraint)))
+    return out
 
 
 def _unexplained(ctx: Context, seconds: float) -> Finding:
@@ -72,10 +100,14 @@ def _unexplained(ctx: Context, seconds: float) -> Finding:
                    (), (), help="please report this with the corpus")
 
 
-def _note(pairs: int, apart: int, ctx: Context) -> str:
+def _note(pairs: int, apart: int, resolved: int, ctx: Context) -> str:
     word = "pair" if pairs == 1 else "pairs"
-    return (f"{pairs} {word} of rules with exclusive conclusions; {apart} never fire "
+    text = (f"{pairs} {word} of rules with exclusive conclusions; {apart} never fire "
             f"together in a scene of up to {ctx.options.bound} entities")
+    if resolved:
+        text += (f"; {resolved} fire together and a priority resolves them" if resolved > 1
+                 else "; 1 fires together and a priority resolves it")
+    return text
 
 
 def _encoding(ctx: Context) -> str:
@@ -135,13 +167,16 @@ class _Goals:
 
     def __init__(self, g: Grounding) -> None:
         self.g = g
-        self._fire: dict[tuple[str, Key], z3.BoolRef | None] = {}
+        self._fire: dict[tuple[str, Key, bool], z3.BoolRef | None] = {}
 
-    def fire(self, rule_id: str, key: Key) -> z3.BoolRef | None:
-        if (rule_id, key) not in self._fire:
-            bodies = self.g.fires.get((rule_id, key), [])
-            self._fire[(rule_id, key)] = any_of(bodies) if bodies else None
-        return self._fire[(rule_id, key)]
+    def fire(self, rule_id: str, key: Key, applicable: bool = False) -> z3.BoolRef | None:
+        """The rule derives the atom; with `applicable`, would derive it but for the
+        priorities' defeats."""
+        table = self.g.applicable if applicable and self.g.defeat_names else self.g.fires
+        if (rule_id, key, applicable) not in self._fire:
+            bodies = table.get((rule_id, key), [])
+            self._fire[(rule_id, key, applicable)] = any_of(bodies) if bodies else None
+        return self._fire[(rule_id, key, applicable)]
 
     def bindings(self, c: Constraint) -> list[tuple[Key, Key]]:
         """The constraint's ground instances up to renaming entities: its variables take the
@@ -165,10 +200,10 @@ class _Goals:
                     cases.append(all_of([self.g.idb[lk], self.g.idb[rk]]))
         return any_of(cases)
 
-    def pair(self, p: Pair) -> z3.BoolRef:
+    def pair(self, p: Pair, applicable: bool = False) -> z3.BoolRef:
         cases = []
         for lk, rk in self.bindings(p.constraint):
-            a, b = self.fire(p.left, lk), self.fire(p.right, rk)
+            a, b = self.fire(p.left, lk, applicable), self.fire(p.right, rk, applicable)
             if a is not None and b is not None:
                 cases.append(all_of([a, b]))
         return any_of(cases)
@@ -218,9 +253,9 @@ def _finding(ctx: Context, goals: _Goals, p: Pair, goal: z3.BoolRef) -> Finding:
         f"rules {p.left} and {p.right} conflict: in the witness scene {who}, which "
         f"`{p.constraint}` forbids", verdict, rules, ctx.spans(rules), witness,
         detail=(("constraint", str(p.constraint)), ("atoms", [la, ra])),
-        help="give the lower-priority rule an exception (`unless ...`) naming the condition of "
-             "the other, or narrow its conditions; replay: save the witness as scene.json and "
-             "run `golsc-rules closure --facts scene.json`")
+        help="declare which rule comes first (`priority HIGHER > LOWER`, docs/semantics.md), "
+             "or narrow the conditions of one of them; replay: save the witness as scene.json "
+             "and run `golsc-rules closure --facts scene.json`")
 
 
 def minimal_witness(g: Grounding, goal: z3.BoolRef

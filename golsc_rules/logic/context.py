@@ -34,7 +34,7 @@ class Context:
 
     @cached_property
     def program(self) -> Program:
-        return lower(self.rules, self.vocab)
+        return lower(self.rules, self.vocab, self.corpus.priorities.pairs)
 
     @cached_property
     def fol(self) -> FolEncoding:

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import z3
 
 from golsc_rules.ir.facts import GroundLiteral
-from golsc_rules.ir.program import Clause, Kind, Lit, Program
+from golsc_rules.ir.program import Clause, Kind, Lit, Program, defeat_text
 from golsc_rules.ir.scene import Scene
 from golsc_rules.ir.vocabulary import Vocabulary
 from golsc_rules.logic.ground import Grounding, Instance, Key, any_of
@@ -61,20 +61,27 @@ class Attempt:
     holds: tuple[str, ...]
     fails: tuple[str, ...]
     blocked_by: tuple[str, ...]
+    defeated_by: tuple[str, ...] = ()  # the priorities whose higher rule fires
 
     @property
     def distance(self) -> int:
-        """How many premises fail, plus one if an exception holds (0 never happens)."""
-        return len(self.fails) + bool(self.blocked_by)
+        """How many premises fail, plus one if an exception holds or a priority defeats the
+        rule (0 never happens)."""
+        return len(self.fails) + bool(self.blocked_by or self.defeated_by)
 
     def reason(self) -> str:
         if self.fails:
             return "fails: " + ", ".join(self.fails)
-        return "blocked by the exception: " + "; ".join(self.blocked_by)
+        parts = [f"blocked by the exception: {'; '.join(self.blocked_by)}"] \
+            if self.blocked_by else []
+        if self.defeated_by:
+            parts.append(f"defeated: {'; '.join(self.defeated_by)}")
+        return "; ".join(parts)
 
     def to_json(self) -> dict[str, object]:
         return {"rule": self.rule_id, "binding": dict(self.binding), "holds": list(self.holds),
-                "fails": list(self.fails), "blocked_by": list(self.blocked_by)}
+                "fails": list(self.fails), "blocked_by": list(self.blocked_by),
+                "defeated_by": list(self.defeated_by)}
 
 
 @dataclass(frozen=True)
@@ -247,6 +254,8 @@ def exception_text(program: Program, lit: Lit, env: dict[str, str]) -> str:
     args = tuple(env.get(a, a) for a in lit.args)
     if aux is None:
         return f"{lit.pred}({', '.join(args)})"
+    if aux.defeater is not None:
+        return defeat_text(aux, args)
     local_env = dict(zip(aux.args, args))
     parts = []
     for conj in aux.disjuncts:
@@ -341,17 +350,20 @@ def _score(t: _Trial) -> tuple[int, int]:
 def _attempt(view: _View, t: _Trial) -> Attempt:
     env = dict(t.env)
     names = view.names(env)
-    holds, fails, blocked = [], [], []
+    holds, fails, blocked, defeated = [], [], [], []
     for lit, ok in zip(t.clause.body, t.values):
         if lit.naf:
-            if not ok:
+            aux = view.program.auxiliary(lit.pred)
+            if not ok and aux is not None and aux.defeater is not None:
+                defeated.append(defeat_text(aux, tuple(names[a] for a in lit.args)))
+            elif not ok:
                 blocked.append(_witness(view, lit, env))
         elif ok:
             holds.append(_lit_text(lit, names))
         else:
             fails.append(f"{_lit_text(lit, names)} ({_why(view, lit, names)})")
     return Attempt(t.clause.rule_id, tuple(names.items()), tuple(holds), tuple(fails),
-                   tuple(blocked))
+                   tuple(blocked), tuple(defeated))
 
 
 def _why(view: _View, lit: Lit, names: dict[str, str]) -> str:

@@ -64,11 +64,14 @@ class Grounding:
         self.desc = {s: [i for i, t in enumerate(self.sorts) if vocab.is_subsort(t, s)]
                      for s in vocab.sorts}
         self.aux_names = {a.name for a in program.auxiliaries}
+        self.defeat_names = {a.name for a in program.auxiliaries if a.defeater is not None}
         self.edb: dict[Key, z3.BoolRef] = {}
         self.idb: dict[Key, z3.BoolRef] = {}
         self.support: dict[Key, list[z3.BoolRef]] = defaultdict(list)
         self.instances: dict[Key, list[Instance]] = defaultdict(list)
         self.fires: dict[tuple[str, Key], list[z3.BoolRef]] = defaultdict(list)
+        # as `fires`, without the priorities' defeats: where the rule would fire without them
+        self.applicable: dict[tuple[str, Key], list[z3.BoolRef]] = defaultdict(list)
         self.premises: dict[str, list[z3.BoolRef]] = defaultdict(list)
         if scene is not None:
             self.names = [n for n, _ in scene.entities]
@@ -200,6 +203,7 @@ class Grounding:
         env = inst.env()
         parts: list[z3.BoolRef] = []
         premise: list[z3.BoolRef] = []
+        undefeated: list[z3.BoolRef] = []  # parts that are not a priority's defeat
         for x in inst.clause.body:
             value = self.lit(x, env)
             if value is False:
@@ -208,6 +212,8 @@ class Grounding:
                 parts.append(value)  # type: ignore[arg-type]
                 if not x.naf:
                     premise.append(value)  # type: ignore[arg-type]
+                if x.pred not in self.defeat_names:
+                    undefeated.append(value)  # type: ignore[arg-type]
         head = inst.clause.head
         key = (head.pred, tuple(env[a] for a in head.args))
         self.derived(*key)
@@ -217,6 +223,8 @@ class Grounding:
         if head.pred not in self.aux_names:
             self.fires[(inst.clause.rule_id, key)].append(body)
             self.premises[inst.clause.rule_id].append(all_of(premise))
+            if self.defeat_names:
+                self.applicable[(inst.clause.rule_id, key)].append(all_of(undefeated))
 
     def _complete(self) -> None:
         recursive = _recursive(self.program)

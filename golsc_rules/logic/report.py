@@ -49,6 +49,22 @@ class Finding:
 
 
 @dataclass(frozen=True)
+class Resolution:
+    """Two rules whose conclusions exclude each other and that fire together in some scene,
+    where the priority `higher > lower` defeats the lower one's conclusion: not a conflict."""
+
+    higher: str
+    lower: str
+    constraint: str
+
+    def __str__(self) -> str:
+        return f"{self.higher} > {self.lower}: {self.constraint}"
+
+    def to_json(self) -> dict[str, object]:
+        return {"higher": self.higher, "lower": self.lower, "constraint": self.constraint}
+
+
+@dataclass(frozen=True)
 class CheckResult:
     """One check over the corpus: what was asked, what was found, what stayed unknown."""
 
@@ -59,6 +75,7 @@ class CheckResult:
     seconds: float
     encoding: str
     notes: tuple[str, ...] = field(default=())
+    resolved: tuple[Resolution, ...] = field(default=())  # conflicts: what priorities resolve
 
     @property
     def passed(self) -> bool:
@@ -74,7 +91,8 @@ class CheckResult:
         return {"check": self.check, "status": self.status, "asked": self.asked,
                 "seconds": round(self.seconds, 3), "encoding": self.encoding,
                 "findings": [f.to_json() for f in self.findings],
-                "unknown": [f.to_json() for f in self.unknown], "notes": list(self.notes)}
+                "unknown": [f.to_json() for f in self.unknown], "notes": list(self.notes),
+                "resolved": [r.to_json() for r in self.resolved]}
 
 
 @dataclass(frozen=True)

@@ -105,12 +105,18 @@ def format_file(tree: ast.AFile, text: str) -> str:
     """The whole file in canonical layout; every comment is kept, on its own line."""
     out: list[str] = []
     pos = 0
-    for r in tree.rules:
+    items: list[ast.ARule | ast.APriority] = sorted((*tree.rules, *tree.priorities),
+                                                    key=lambda i: i.span.start)
+    for r in items:
         lead = _comments_between(tree.comments, pos, r.span.start)
-        if out:
+        if out and not (isinstance(r, ast.APriority) and _follows_priority(out, lead)):
             out.append("")
         out.extend(lead)
-        out.extend(_rule_lines(r, tree.comments))
+        if isinstance(r, ast.APriority):
+            out.extend(_comments_between(tree.comments, r.span.start, r.span.end))
+            out.extend(priority_lines(r))
+        else:
+            out.extend(_rule_lines(r, tree.comments))
         pos = r.span.end
     tail = _comments_between(tree.comments, pos, len(text) + 1)
     if tail:
@@ -118,6 +124,36 @@ def format_file(tree: ast.AFile, text: str) -> str:
             out.append("")
         out.extend(tail)
     return "\n".join(out) + "\n"
+
+
+def _follows_priority(out: list[str], lead: list[str]) -> bool:
+    """Consecutive priority declarations stay together, one a line."""
+    return not lead and bool(out) and out[-1].startswith("priority ")
+
+
+def priority_lines(p: ast.APriority) -> list[str]:
+    """`priority A > B > (C, D)`, filled to WIDTH (a line breaks before a `>` or after a
+    group's comma), then its note."""
+    pieces: list[str] = []
+    for i, group in enumerate(p.groups):
+        lead = "priority " if i == 0 else "> "
+        if len(group) == 1:
+            pieces.append(lead + group[0])
+            continue
+        words = [f"{rid}," for rid in group[:-1]] + [f"{group[-1]})"]
+        pieces.append(f"{lead}({words[0]}")
+        pieces.extend(words[1:])
+    lines, current = [], pieces[0]
+    for piece in pieces[1:]:
+        if len(current) + 1 + len(piece) > WIDTH:
+            lines.append(current)
+            current = CONT + piece
+        else:
+            current += " " + piece
+    lines.append(current)
+    if p.note is not None:
+        lines.append(f'{INDENT}note "{p.note.value}"')
+    return lines
 
 
 def _rule_lines(r: ast.ARule, comments: tuple[ast.Comment, ...]) -> list[str]:

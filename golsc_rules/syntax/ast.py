@@ -114,6 +114,24 @@ class ARule:
 
 
 @dataclass(frozen=True)
+class APriority:
+    """One `priority A > B > (C, D)` declaration: its groups, highest first, each rule id with
+    its span."""
+
+    chain: tuple[tuple[tuple[str, Span], ...], ...]
+    note: AString | None
+    span: Span
+
+    @property
+    def groups(self) -> tuple[tuple[str, ...], ...]:
+        return tuple(tuple(rid for rid, _ in g) for g in self.chain)
+
+    @property
+    def ids(self) -> tuple[str, ...]:
+        return tuple(rid for g in self.chain for rid, _ in g)
+
+
+@dataclass(frozen=True)
 class Comment:
     text: str
     span: Span
@@ -124,6 +142,7 @@ class AFile:
     path: str
     rules: tuple[ARule, ...]
     comments: tuple[Comment, ...]
+    priorities: tuple[APriority, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,7 @@ _NAMES = {
     "RULE_ID": "a rule id like RW-008", "ARROW": "'->'", "AND": "'&'", "OR": "'|'", "NOT": "'~'",
     "IFF": "'<->'", "QUANT": "'forall' or 'exists'", "MODAL": "'must', 'may' or 'should'",
     "UNLESS": "'unless'", "SORT": "a sort name", "VAR": "a variable", "KIND": "'observable' or 'action'",
-    "PFIELD": "'reads', 'means' or 'threshold'", "$END": "the end of the input",
+    "PFIELD": "'reads', 'means' or 'threshold'", "$END": "the end of the input", "_GT": "'>'",
 }
 _ENGLISH_NAMES = {**_NAMES, "AND": "'and'", "OR": "'or'", "NOT": "'not'"}
 

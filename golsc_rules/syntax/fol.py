@@ -148,8 +148,19 @@ class _ToAst(Transformer[Token, Any]):
             tuple(groups["fol"]), tuple(groups["english"]), self._meta_span(meta), fol_text,
             tuple(k for k, _ in fields))
 
-    def file(self, items: list[ast.ARule]) -> tuple[ast.ARule, ...]:
-        return tuple(items)
+    def priority_group(self, items: list[Token]) -> tuple[tuple[str, Span], ...]:
+        return tuple((str(t), self._tok_span(t)) for t in items)
+
+    @v_args(meta=True)
+    def priority(self, meta: Any, items: list[Any]) -> ast.APriority:
+        groups = tuple(i for i in items if isinstance(i, tuple))
+        note = next((self._string(t) for t in items if isinstance(t, Token)), None)
+        return ast.APriority(groups, note, self._meta_span(meta))
+
+    def file(self, items: list[ast.ARule | ast.APriority]
+             ) -> tuple[tuple[ast.ARule, ...], tuple[ast.APriority, ...]]:
+        return (tuple(i for i in items if isinstance(i, ast.ARule)),
+                tuple(i for i in items if isinstance(i, ast.APriority)))
 
 
 def _run(src: Source, text: str, start: str, base: int, what: str,
@@ -172,8 +183,8 @@ def _run(src: Source, text: str, start: str, base: int, what: str,
 def parse_rules_file(src: Source) -> ast.AFile:
     """Parse a whole .rules file."""
     check_depth(src)
-    rules = _run(src, src.text, "file", 0, "rule file")
-    return ast.AFile(src.path, rules, tuple(collect_comments(src)))
+    rules, priorities = _run(src, src.text, "file", 0, "rule file")
+    return ast.AFile(src.path, rules, tuple(collect_comments(src)), priorities)
 
 
 def collect_comments(src: Source) -> list[ast.Comment]:
