@@ -21,6 +21,28 @@ settings.register_profile("default", max_examples=150, deadline=None,
                                                  HealthCheck.too_slow])
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    """The corpus load cache (golsc_rules/ir/cache.py) in a folder of this run, never the
+    user's: hermetic, and warm for every command the suite starts after the first."""
+    if "GOLSC_RULES_CACHE_DIR" not in os.environ:
+        import tempfile
+
+        _OWN_CACHE.append(tempfile.mkdtemp(prefix="golsc-rules-cache-"))
+        os.environ["GOLSC_RULES_CACHE_DIR"] = _OWN_CACHE[0]
+
+
+def pytest_unconfigure(config: pytest.Config) -> None:
+    import shutil
+
+    for folder in _OWN_CACHE:
+        shutil.rmtree(folder, ignore_errors=True)
+
+
+_OWN_CACHE: list[str] = []
+
+
 TESTS = Path(__file__).resolve().parent
 REPO = TESTS.parent
 GOLDEN = TESTS / "golden"
