@@ -18,13 +18,14 @@ from pathlib import Path
 from golsc_rules.comm.calibrate import load_priors
 from golsc_rules.comm.encoder import Options
 from golsc_rules.comm.round import make_context, run_round
-from golsc_rules.inductive.model import Prior
+from golsc_rules.inductive.model import Prior, sceptical_prior
 from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.comm.generate import random_round
 from golsc_rules.ir.rounds import load_round, parse_round
 from golsc_rules.syntax.source import decode_source
 
 ROOT = Path(__file__).resolve().parent.parent
+SCEPTICAL = sceptical_prior()
 
 
 def configs(calibrated: Prior) -> list[tuple[str, str, Options]]:
@@ -33,6 +34,13 @@ def configs(calibrated: Prior) -> list[tuple[str, str, Options]]:
             ("semantic shortfall symmetric", "semantic", Options("shortfall")),
             ("semantic shortfall calibrated", "semantic", Options("shortfall",
                                                                   prior=calibrated)),
+            ("semantic shortfall symmetric, per duty", "semantic",
+             Options("shortfall", granularity="duty")),
+            ("semantic shortfall calibrated, per duty", "semantic",
+             Options("shortfall", prior=calibrated, granularity="duty")),
+            ("semantic shortfall sceptical, per duty", "semantic",
+             Options("shortfall", prior=SCEPTICAL, granularity="duty")),
+            ("semantic shortfall sceptical", "semantic", Options("shortfall", prior=SCEPTICAL)),
             ("semantic shortfall symmetric, no bundles", "semantic",
              Options("shortfall", bundles=False)),
             ("semantic distortion symmetric", "semantic", Options("distortion")),

@@ -270,6 +270,19 @@ class Closure:
                 out.setdefault(rule, set()).add(key if one else key[0])
         return out
 
+    def heads_by_rule(self) -> dict[str, set[tuple[str, ...]]]:
+        """rule id -> the arguments of the derived atoms whose kept derivation is by one of its
+        clauses (`subjects_by_rule` with every argument, not the first only)."""
+        R, arity, clauses = self._state.R, self._state.arity, self.engine.program.clauses
+        out: dict[str, set[tuple[str, ...]]] = {}
+        for pred in self.engine._sorted_preds[False]:
+            n = arity[pred]
+            for key, found in R[pred].items():
+                rule = (GIVEN if found is None else
+                        clauses[found if isinstance(found, int) else found[0]].rule_id)
+                out.setdefault(rule, set()).add(from_key(key, n))
+        return out
+
     def derivations(self, hidden: bool = False) -> tuple[Derivation, ...]:
         """One derivation per derived atom, sorted by atom."""
         return tuple(self.derivation(a) for a in self.atoms(hidden))  # type: ignore[misc]

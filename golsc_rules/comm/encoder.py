@@ -37,6 +37,7 @@ from golsc_rules.inductive.model import (
     Prior,
     RuleScore,
     WmcCache,
+    pair_activation,
     rule_activation,
     score_rule,
 )
@@ -46,6 +47,7 @@ from golsc_rules.ir.vocabulary import Vocabulary
 
 OBJECTIVES = ("distortion", "shortfall", "gamma-s")
 FAMILIES = ("activation", "generalization")
+GRANULARITIES = ("subject", "duty")
 PRIORS = ("symmetric", "calibrated")
 
 
@@ -57,6 +59,10 @@ class Options:
     family: str = "activation"
     prior: Prior = field(default_factory=Prior)
     bundles: bool = True
+    # [choice] a hypothesis per subject ("rule r fires with x1 = e", probability-model.md 9)
+    # or per duty atom ("duty": "rule r fires with x1 = e, x2 = f" for a rule whose duty names
+    # both, MustYield(x, y); per subject for the others)
+    granularity: str = "subject"
     # [choice] weight of a duty the sender proves about itself: it holds that duty already
     # (the paper: rules whose premises one view supports are evaluated locally)
     local_weight: float = 1.0
@@ -138,10 +144,10 @@ class Scorer:
     """
 
     def __init__(self, models: Sequence[RuleModel], vocab: Vocabulary, knowledge: Sequence[Lit],
-                 proved: Mapping[str, set[str]], options: Options,
+                 proved: Mapping[str, set[tuple[str, ...]]], options: Options,
                  cache: WmcCache | None = None,
-                 prove: Callable[[Sequence[Lit]], Mapping[str, set[str]]] | None = None,
-                 sender: str | None = None) -> None:
+                 prove: Callable[[Sequence[Lit]], Mapping[str, set[tuple[str, ...]]]] | None
+                 = None, sender: str | None = None) -> None:
         self.prove = prove
         self.vocab, self.options = vocab, options
         self.cache = cache or WmcCache()
@@ -155,19 +161,30 @@ class Scorer:
         self._memo: dict[tuple, np.ndarray] = {}
         self.subjects = {m.rule_id: subject_entities(m, sorts, vocab) for m in self.models}
         self.models = tuple(m for m in self.models if self.subjects[m.rule_id])
-        self.weights = {m.rule_id: (np.full(len(self.subjects[m.rule_id]), m.weight)
+        self.pairwise = {m.rule_id: options.granularity == "duty" and m.pair_head
+                         and options.family == "activation" for m in self.models}
+        #: the hypotheses of each rule: (subject,) or (subject, x2), in the order of its beliefs
+        self.hypotheses = {m.rule_id: (tuple((s, b) for s in self.subjects[m.rule_id]
+                                             for b in self.entities)
+                                       if self.pairwise[m.rule_id]
+                                       else tuple((s,) for s in self.subjects[m.rule_id]))
+                           for m in self.models}
+        self.weights = {m.rule_id: (np.full(len(self.hypotheses[m.rule_id]), m.weight)
                                     if options.objective != "gamma-s"
-                                    else np.ones(len(self.subjects[m.rule_id])))
+                                    else np.ones(len(self.hypotheses[m.rule_id])))
                         for m in self.models}
         own = self.beliefs(knowledge)
-        self.targets = {m.rule_id: np.array(
-            [1.0 if s in proved.get(m.rule_id, set()) else b
-             for s, b in zip(self.subjects[m.rule_id], own[m.rule_id])])
-            for m in self.models}
+        self.targets = {}
+        for m in self.models:
+            done = self._proved(m.rule_id, proved.get(m.rule_id, set()))
+            self.targets[m.rule_id] = np.array(
+                [1.0 if h in done else b for h, b in zip(self.hypotheses[m.rule_id],
+                                                         own[m.rule_id])])
         if sender is not None and options.local_weight != 1.0:
             for m in self.models:
-                for i, e in enumerate(self.subjects[m.rule_id]):
-                    if e == sender and e in proved.get(m.rule_id, set()):
+                done = self._proved(m.rule_id, proved.get(m.rule_id, set()))
+                for i, h in enumerate(self.hypotheses[m.rule_id]):
+                    if h[0] == sender and h in done:
                         self.weights[m.rule_id][i] *= options.local_weight
         if options.objective == "shortfall":  # only what the sender believes more than a prior
             empty = self.beliefs([])
@@ -194,19 +211,29 @@ class Scorer:
                 found = self._memo[key] = self._score(m, dict(items))
             out[m.rule_id] = found
         if self.prove is not None and atoms:
-            for rid, subjects in self.prove(atoms).items():
+            for rid, heads in self.prove(atoms).items():
                 if rid in out and (self.options.family == "activation"):
-                    hit = [i for i, e in enumerate(self.subjects[rid]) if e in subjects]
+                    done = self._proved(rid, heads)
+                    hit = [i for i, h in enumerate(self.hypotheses[rid]) if h in done]
                     if hit:
                         out[rid] = out[rid].copy()
                         out[rid][hit] = 1.0
         return out
+
+    def _proved(self, rule_id: str, heads: set[tuple[str, ...]]) -> set[tuple[str, ...]]:
+        """The rule's hypotheses that these derived atoms' arguments make true."""
+        if self.pairwise.get(rule_id):
+            return {h[:2] for h in heads}
+        return {h[:1] for h in heads}
 
     def _score(self, m: RuleModel, values: dict[tuple[str, tuple[str, ...]], bool]
                ) -> np.ndarray:
         """A rule's hypotheses on evidence restricted to its language (memoised by it)."""
         evidence = Evidence(self.entities, values)
         try:
+            if self.pairwise[m.rule_id]:
+                return pair_activation(m, evidence, self.options.prior,
+                                       self.subjects[m.rule_id], self.cache).ravel()
             if self.options.family == "activation":  # the same numbers, first order when cheap
                 return rule_activation(m, evidence, self.options.prior, self.subjects[m.rule_id],
                                        self.cache)
@@ -214,7 +241,7 @@ class Scorer:
                                           self.subjects[m.rule_id], self.cache))
         except DialsNotConverged:
             self.unscored.add(m.rule_id)
-            return np.zeros(len(self.subjects[m.rule_id]))
+            return np.zeros(len(self.hypotheses[m.rule_id]))
 
     def _value(self, s: RuleScore) -> np.ndarray:
         if self.options.family == "generalization":

@@ -175,8 +175,8 @@ def _baseline(ctx: Context, cands: Sequence[Lit], strategy: str, k: int | None, 
 
 
 class Prover:
-    """What a message drawn from one sender's knowledge proves: rule id -> the subjects (first
-    head argument) of the duties it derives, from closures over the program restricted to the
+    """What a message drawn from one sender's knowledge proves: rule id -> the arguments of
+    the duties it derives, from closures over the program restricted to the
     clauses that can fire on atoms of those names (`ir.program.restrict`), the same closures
     at a fraction of the cost."""
 
@@ -184,8 +184,8 @@ class Prover:
         self.engine = Engine(restrict(ctx.engine.program, {a.name for a in knowledge}),
                              ctx.vocab)
 
-    def __call__(self, atoms: Sequence[Lit]) -> dict[str, set[str]]:
-        return self.engine.closure(list(atoms)).subjects_by_rule()
+    def __call__(self, atoms: Sequence[Lit]) -> dict[str, set[tuple[str, ...]]]:
+        return self.engine.closure(list(atoms)).heads_by_rule()
 
 
 def select_downlink(ctx: Context, rsu: Closure, vehicle: str, uplink: Sequence[Lit],

@@ -38,6 +38,9 @@ class RuleModel:
     subject_sort: str
     weight: float
     dropped: int  # exception disjuncts outside the pair language
+    #: every clause concludes a duty about its x1 and x2 (``MustYield(x, y)``): its decisions
+    #: are pairs, and a hypothesis can be one duty atom (`Options.granularity` "duty")
+    pair_head: bool = False
 
     @cached_property
     def predicates(self) -> frozenset[str]:
@@ -56,6 +59,13 @@ class RuleModel:
     def used_mask(self) -> int:
         """`slots_used` as a bit mask."""
         return sum(1 << s for s in self.slots_used)
+
+    @cached_property
+    def exception_slots(self) -> frozenset[int]:
+        """The slots that only the exceptions mention (no premise of any clause)."""
+        premises = {s for t in self.terms for s, _ in t.body}
+        return frozenset(s for t in self.terms for c in t.exceptions for s, _ in c
+                         if s not in premises)
 
     @cached_property
     def slots_used(self) -> frozenset[int]:
@@ -103,8 +113,11 @@ def _rule_model(rule_id: str, clauses: list[Clause], program: Program, vocab: Vo
     heads = tuple(dict.fromkeys(c.head.pred for c in clauses))
     subject = vocab.predicates[_action(heads[0], vocab)].sorts[0] \
         if _action(heads[0], vocab) in vocab.predicates else "road_user"
+    pair_head = lang.pair and all(
+        len(c.head.args) == 2 and c.head.args[0] != c.head.args[1]
+        and _positions(c).get(c.head.args[1]) == 2 for c in clauses)
     return RuleModel(rule_id, heads, lang, tuple(dict.fromkeys(terms)), subject,
-                     max(duty_weight(h) for h in heads), dropped)
+                     max(duty_weight(h) for h in heads), dropped, pair_head)
 
 
 def _action(modal_pred: str, vocab: Vocabulary) -> str:

@@ -58,11 +58,15 @@ class Prior:
     b: float = 1.0
     rates: Mapping[str, float] = field(default_factory=dict)  # predicate -> P(true); calibrated
     source: tuple[str, ...] = ()
+    #: [choice] P(true) of a slot that only a rule's `unless` exceptions use, in that rule's
+    #: language (None: the slot's rate like any other): an exception is the unusual case
+    exception_rate: float | None = None
 
     @cached_property
     def key(self) -> str:
         """What the slot rates depend on (caches of model counts are keyed by it)."""
-        return f"{self.name}:{hash(tuple(sorted(self.rates.items())))}"
+        return (f"{self.name}:{hash(tuple(sorted(self.rates.items())))}:"
+                f"{self.exception_rate}")
 
     @property
     def rho0(self) -> float:
@@ -70,7 +74,22 @@ class Prior:
 
     def slot_rates(self, model: RuleModel) -> np.ndarray:
         """P(slot true) for each slot of the rule's language (1/2 when not calibrated)."""
-        return np.array([self.rates.get(p, 0.5) for p, _ in model.language.slots], dtype=float)
+        rates = [self.rates.get(p, 0.5) for p, _ in model.language.slots]
+        if self.exception_rate is not None:
+            for i in model.exception_slots:
+                rates[i] = self.exception_rate
+        return np.array(rates, dtype=float)
+
+
+#: [choice] P(true) of a slot only `unless` exceptions use, under the ``sceptical`` prior: the
+#: handbook states a duty and the unusual cases that lift it, so an unreported exception is
+#: taken to be rare (the calibrated base rates of the bundled rounds have median 0.02)
+SCEPTICAL_EXCEPTION_RATE = 1.0 / 16.0
+
+
+def sceptical_prior() -> Prior:
+    """The symmetric prior with `SCEPTICAL_EXCEPTION_RATE` for the exceptions' own slots."""
+    return Prior("sceptical", exception_rate=SCEPTICAL_EXCEPTION_RATE)
 
 
 @dataclass(frozen=True)
@@ -105,6 +124,8 @@ class WmcCache:
         self._found: dict[tuple[str, str, int, int], tuple[float, float]] = {}
         self._memos: dict[tuple[str, str], dict] = {}
         self._tables: dict[tuple[str, str], _FirstOrder] = {}
+        #: (rule, prior, cubes, multiplicities) -> P(antecedent | cube), `_grouped_activation`
+        self.grouped: dict[tuple, np.ndarray] = {}
 
     def first_order(self, model: RuleModel, prior: Prior) -> _FirstOrder:
         """The rule's table of P(antecedent | cube) by bit masks (`rule_activation`)."""
@@ -151,14 +172,54 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     cache = cache or WmcCache()
     lang = model.language
     entities = tuple(dict.fromkeys((*evidence.entities, *subjects)))
-    keys, uniq, mult, which = observations(lang, entities, evidence.values)
+    keys, uniq, mult, which = canonical(*observations(lang, entities, evidence.values))
     M = len(keys)
     if uniq and min(lang.T - len(c) for c in uniq) >= mean_field_free and not exact:
         return _mean_field(model, prior, subjects, keys, uniq, mult, which, cache)
     try:
-        part = partition(lang.T, uniq, mult, max_leaves)
+        g = _grouped(model, prior, uniq, mult, M, cache, max_leaves)
     except TooManyLeaves:
         return _mean_field(model, prior, subjects, keys, uniq, mult, which, cache)
+    p_obs = np.clip(g.p_cube[which], 0.0, 1.0)
+    activation = _activation(keys, p_obs, subjects)
+    return RuleScore(model.rule_id, tuple(subjects), activation,
+                     _generalization(g.pa[:, 0], g.dials.rho_post, g.log2_sizes), g.dials, M,
+                     g.leaves, _log_c_mean_width(g.soft, g.log2_sizes, g.dials, prior, M),
+                     _log_c_exact(g.soft, g.log2_sizes, prior, M) if exact else None,
+                     dict(zip(keys, p_obs.tolist())))
+
+
+def canonical(keys: tuple[tuple[str, ...], ...], uniq: tuple[Cube, ...], mult: np.ndarray,
+              which: np.ndarray
+              ) -> tuple[tuple[tuple[str, ...], ...], tuple[Cube, ...], np.ndarray, np.ndarray]:
+    """The distinct cubes in the order of their masks (the observations unchanged): the model
+    depends on the multiset of cubes alone, and computing it in one order makes its numbers a
+    function of that multiset, bit for bit (so a memo keyed by it is exact)."""
+    order = sorted(range(len(uniq)), key=lambda i: masks(uniq[i]))
+    rank = np.empty(len(order), dtype=np.intp)
+    rank[order] = np.arange(len(order))
+    return keys, tuple(uniq[i] for i in order), mult[order], rank[which]
+
+
+@dataclass(frozen=True)
+class _Grouped:
+    """The grouped model on a multiset of cubes: what the hypotheses' numbers are made of."""
+
+    p_cube: np.ndarray  # P(antecedent | the pair's cube), per distinct cube
+    pa: np.ndarray  # per leaf: P(antecedent | leaf), uniform and under the prior
+    dials: Dials
+    soft: np.ndarray  # per leaf: its total soft count
+    log2_sizes: np.ndarray
+    leaves: int
+
+
+def _grouped(model: RuleModel, prior: Prior, uniq: Sequence[Cube], mult: np.ndarray, M: int,
+             cache: WmcCache, max_leaves: int = MAX_LEAVES) -> _Grouped:
+    """Posterior dials (eq:rsdc-D3, self-consistent), soft counts (eq:rsdc-equalsplit) and the
+    probability of the antecedent in each distinct cube, by leaves of one membership pattern
+    (`language.partition`); raises `TooManyLeaves`."""
+    lang = model.language
+    part = partition(lang.T, uniq, mult, max_leaves)
     log2_sizes = part.log2_sizes
     fixed = np.array([len(c) for c in uniq], dtype=float)
     # log(1 - 1/|B_c|) for each distinct cube, |B_c| = 2^(T - fixed)
@@ -185,13 +246,7 @@ def score_rule(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Seq
     num = part.member.T.astype(float) @ WA
     den = part.member.T.astype(float) @ W
     p_cube = np.divide(num, den, out=np.zeros_like(num), where=den > 0)
-    p_obs = np.clip(p_cube[which], 0.0, 1.0)
-    activation = _activation(keys, p_obs, subjects)
-    return RuleScore(model.rule_id, tuple(subjects), activation,
-                     _generalization(pa[:, 0], rho, log2_sizes), dials, M,
-                     len(part.leaves), _log_c_mean_width(soft, log2_sizes, dials, prior, M),
-                     _log_c_exact(soft, log2_sizes, prior, M) if exact else None,
-                     dict(zip(keys, p_obs.tolist())))
+    return _Grouped(p_cube, pa, dials, soft, log2_sizes, len(part.leaves))
 
 
 def rule_activation(model: RuleModel, evidence: Evidence, prior: Prior,
@@ -206,7 +261,7 @@ def rule_activation(model: RuleModel, evidence: Evidence, prior: Prior,
     entities = tuple(dict.fromkeys((*evidence.entities, *subjects)))
     m1, m2, duo = _observation_masks(lang, evidence.values)
     if not _first_order(lang, entities, m1, m2, duo):
-        return score_rule(model, evidence, prior, subjects, cache).activation
+        return _grouped_activation(model, evidence, prior, subjects, entities, cache)
     table = cache.first_order(model, prior)
     if lang.pair and lang.T <= MASK_BITS:
         f, v = _pair_cells(subjects, entities, m1, m2, duo)
@@ -225,6 +280,73 @@ def rule_activation(model: RuleModel, evidence: Evidence, prior: Prior,
     keys, cells = _cells(lang, subjects, entities, m1, m2, duo)
     probs = [table[c] if c in table else table.add(c) for c in cells]
     return _activation(keys, np.clip(np.array(probs, dtype=float), 0.0, 1.0), subjects)
+
+
+def _grouped_activation(model: RuleModel, evidence: Evidence, prior: Prior,
+                        subjects: Sequence[str], entities: tuple[str, ...], cache: WmcCache
+                        ) -> np.ndarray:
+    """`score_rule(...).activation` outside the first-order regime (`_grouped_pairs`)."""
+    keys, p_obs = _grouped_pairs(model, evidence, prior, subjects, entities, cache)
+    return _activation(keys, p_obs, subjects)
+
+
+def _grouped_pairs(model: RuleModel, evidence: Evidence, prior: Prior, subjects: Sequence[str],
+                   entities: tuple[str, ...], cache: WmcCache
+                   ) -> tuple[Sequence[tuple[str, ...]], np.ndarray]:
+    """The observations and P(antecedent) of each, by the grouped model memoised by the
+    multiset of cubes (`WmcCache.grouped`): evidence that differs only in which pairs carry
+    which cubes (the same literals about other entities) is one model."""
+    keys, uniq, mult, which = canonical(*observations(model.language, entities,
+                                                      evidence.values))
+    key = (model.rule_id, prior.key, tuple(masks(c) for c in uniq), mult.tobytes())
+    p_cube = cache.grouped.get(key)
+    if p_cube is None:
+        try:
+            p_cube = _grouped(model, prior, uniq, mult, len(keys), cache).p_cube
+        except TooManyLeaves:
+            score = score_rule(model, evidence, prior, subjects, cache)
+            return keys, np.array([score.pairs[k] for k in keys], dtype=float)
+        cache.grouped[key] = p_cube
+    return keys, np.clip(p_cube[which], 0.0, 1.0)
+
+
+def pair_activation(model: RuleModel, evidence: Evidence, prior: Prior,
+                    subjects: Sequence[str], cache: WmcCache | None = None) -> np.ndarray:
+    """c(the rule fires with x1 = s and x2 = b) per subject s (rows) and entity b (columns, the
+    evidence's entities then the subjects, as `score_rule` orders them), 0 where b = s: the
+    probability that the pair's antecedent holds (probability-model.md 7.3 for one pair, the
+    hypotheses of a rule whose duty names both: ``MustYield(x, y)``). The same numbers as
+    `score_rule(...).pairs`, by the paths of `rule_activation`."""
+    cache = cache or WmcCache()
+    lang = model.language
+    entities = tuple(dict.fromkeys((*evidence.entities, *subjects)))
+    out = np.zeros((len(subjects), len(entities)))
+    if not lang.pair or len(entities) < 2:
+        return out
+    m1, m2, duo = _observation_masks(lang, evidence.values)
+    if _first_order(lang, entities, m1, m2, duo):
+        table = cache.first_order(model, prior)
+        if lang.T <= MASK_BITS:
+            f, v = _pair_cells(subjects, entities, m1, m2, duo)
+            pairs, inverse = np.unique(np.stack([f.ravel(), v.ravel()], axis=1), axis=0,
+                                       return_inverse=True)
+            found = np.array([table[c] if c in table else table.add(c)
+                              for c in map(tuple, pairs.tolist())], dtype=float)
+            out = np.clip(found[inverse.ravel()].reshape(f.shape), 0.0, 1.0)
+            out[np.arange(len(subjects)), [entities.index(x) for x in subjects]] = 0.0
+            return out
+        keys, cells = _cells(lang, subjects, entities, m1, m2, duo)
+        p_obs = np.clip(np.array([table[c] if c in table else table.add(c) for c in cells],
+                                 dtype=float), 0.0, 1.0)
+    else:
+        keys, p_obs = _grouped_pairs(model, evidence, prior, subjects, entities, cache)
+    row = {x: i for i, x in enumerate(subjects)}
+    col = {x: j for j, x in enumerate(entities)}
+    for k, p in zip(keys, p_obs.tolist()):
+        i = row.get(k[0])
+        if i is not None:
+            out[i, col[k[1]]] = p
+    return out
 
 
 Masks = dict[str, tuple[int, int]]
