@@ -1,6 +1,6 @@
 """The selection table over the recorded rounds (docs/inductive.md), and encoder timings.
 
-    python bench/bench_rounds.py [--budget 25] [--generated N] [--out FILE]
+    python bench/bench_rounds.py [--budget 25] [--generated N [--first-seed S]] [--out FILE]
 
 For each strategy and option, over corpus/rounds/*.json: mean uplink SR and downlink SR over
 the vehicles that had relevant atoms, duties missed by any vehicle (all, and stop/yield ones),
@@ -70,13 +70,16 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--generated", type=int, default=0, metavar="N",
                     help="measure on N seeded generated rounds (held out: not the bundled ones)")
+    ap.add_argument("--first-seed", type=int, default=0, metavar="S",
+                    help="the generated rounds' seeds start here (S, S + 1, ..., S + N - 1)")
     ap.add_argument("--only", action="append", default=[], metavar="TEXT",
                     help="only the strategies whose label contains TEXT (repeatable)")
     args = ap.parse_args()
     corpus, _ = load_corpus()
     ctx = make_context(corpus)
     if args.generated:
-        rounds = [_generated(ctx, seed) for seed in range(args.generated)]
+        rounds = [_generated(ctx, seed)
+                  for seed in range(args.first_seed, args.first_seed + args.generated)]
     else:
         rounds = [load_round(p, corpus.vocabulary)[0]
                   for p in sorted((ROOT / "corpus" / "rounds").glob("*.json"))]

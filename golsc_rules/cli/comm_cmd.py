@@ -45,6 +45,12 @@ class Objective(str, Enum):
 class PriorName(str, Enum):
     symmetric = "symmetric"
     calibrated = "calibrated"
+    sceptical = "sceptical"
+
+
+class Granularity(str, Enum):
+    duty = "duty"
+    subject = "subject"
 
 
 class Family(str, Enum):
@@ -61,6 +67,9 @@ PriorsOpt = Annotated[Optional[Path], typer.Option(
     "--priors", help="A priors file for --prior calibrated (default: the bundled "
     "corpus/vocab/priors.json).", show_default=False)]
 FamilyOpt = Annotated[Family, typer.Option("--family", help="Hypothesis family.")]
+GranularityOpt = Annotated[Granularity, typer.Option(
+    "--granularity", help="A hypothesis per duty atom (rule, subject and the other road user "
+    "its duty names) or per subject (rule and subject).")]
 FormatOpt = Annotated[Fmt, typer.Option("--format", help="Output format.")]
 
 
@@ -70,14 +79,14 @@ def register(app: typer.Typer) -> None:
     app.command("calibrate")(calibrate)
 
 
-def _options(objective: Objective, prior: PriorName, priors: Optional[Path], family: Family
-             ) -> Any:
+def _options(objective: Objective, prior: PriorName, priors: Optional[Path], family: Family,
+             granularity: Granularity) -> Any:
     from golsc_rules.comm.calibrate import load_priors
     from golsc_rules.comm.encoder import Options
-    from golsc_rules.inductive.model import Prior
+    from golsc_rules.inductive.model import Prior, sceptical_prior
     from golsc_rules.resources import corpus_dir
 
-    p = Prior()
+    p = sceptical_prior() if prior is PriorName.sceptical else Prior()
     if prior is PriorName.calibrated:
         path = priors or corpus_dir() / "vocab" / "priors.json"
         try:
@@ -87,7 +96,7 @@ def _options(objective: Objective, prior: PriorName, priors: Optional[Path], fam
             typer.echo("  help: make one with `golsc-rules calibrate ROUNDS... -o priors.json`",
                        err=True)
             raise typer.Exit(EXIT_USAGE) from None
-    return Options(objective.value, family.value, p)
+    return Options(objective.value, family.value, p, granularity=granularity.value)
 
 
 def _sr(x: float | None) -> str:
@@ -99,7 +108,8 @@ def score(round_file: Annotated[Path, typer.Argument(help="A round file (JSON)."
               "--for", help="The sending vehicle (default: the first view).")] = None,
           budget: BudgetOpt = 25, objective: ObjectiveOpt = Objective.shortfall,
           prior: PriorOpt = PriorName.symmetric, priors: PriorsOpt = None,
-          family: FamilyOpt = Family.activation, output_format: FormatOpt = Fmt.text,
+          family: FamilyOpt = Family.activation,
+          granularity: GranularityOpt = Granularity.duty, output_format: FormatOpt = Fmt.text,
           top: Annotated[int, typer.Option("--top", help="Hypotheses and gains shown "
                                            "in text (all in JSON).")] = 15,
           rules: RulesOpt = None, vocab: VocabOpt = None,
@@ -116,17 +126,19 @@ def score(round_file: Annotated[Path, typer.Argument(help="A round file (JSON)."
         typer.echo(f"  help: the views are: {', '.join(rnd.vehicles)}", err=True)
         raise typer.Exit(EXIT_USAGE)
     rep = score_vehicle(make_context(corpus), rnd, who, budget,
-                        _options(objective, prior, priors, family))
+                        _options(objective, prior, priors, family, granularity))
     if output_format is Fmt.json:
         typer.echo(json.dumps(score_json(rep), indent=2))
         return
-    typer.echo(f"vehicle {rep.vehicle}: {len(rep.hypotheses)} hypotheses (rule x subject), "
+    typer.echo(f"vehicle {rep.vehicle}: {len(rep.hypotheses)} hypotheses (rule x "
+               f"{'duty' if rep.options.granularity == 'duty' else 'subject'}), "
                f"objective {rep.options.objective}, prior {rep.options.prior.name}, "
                f"family {rep.options.family}")
     typer.echo(f"{'rule':<10} {'subject':<8} {'prior':>7} {'post':>7} {'H prior':>8} "
                f"{'H post':>8}")
     for h in rep.hypotheses[:top]:
-        typer.echo(f"{h.rule_id:<10} {h.subject:<8} {h.prior:7.4f} {h.posterior:7.4f} "
+        who = h.subject if h.other is None else f"{h.subject},{h.other}"
+        typer.echo(f"{h.rule_id:<10} {who:<8} {h.prior:7.4f} {h.posterior:7.4f} "
                    f"{h.prior * (1 - h.prior):8.4f} {h.posterior * (1 - h.posterior):8.4f}")
     typer.echo("gain per bit (first step), best first:")
     for atom, g in sorted(rep.gains, key=lambda x: (-x[1], x[0]))[:top]:
@@ -143,7 +155,9 @@ def score(round_file: Annotated[Path, typer.Argument(help="A round file (JSON)."
 def score_json(rep: Any) -> dict:
     return {"vehicle": rep.vehicle, "budget": rep.budget, "objective": rep.options.objective,
             "prior": rep.options.prior.name, "family": rep.options.family,
-            "hypotheses": [{"rule": h.rule_id, "subject": h.subject, "weight": h.weight,
+            "granularity": rep.options.granularity,
+            "hypotheses": [{"rule": h.rule_id, "subject": h.subject, "other": h.other,
+                            "weight": h.weight,
                             "prior": h.prior, "posterior": h.posterior,
                             "entropy_prior": h.prior * (1 - h.prior),
                             "entropy_posterior": h.posterior * (1 - h.posterior),
@@ -169,7 +183,8 @@ def round_(round_file: Annotated[Path, typer.Argument(help="A round file (JSON).
                                              "strategies.")] = 0,
            objective: ObjectiveOpt = Objective.shortfall,
            prior: PriorOpt = PriorName.symmetric, priors: PriorsOpt = None,
-           family: FamilyOpt = Family.activation, output_format: FormatOpt = Fmt.text,
+           family: FamilyOpt = Family.activation,
+           granularity: GranularityOpt = Granularity.duty, output_format: FormatOpt = Fmt.text,
            rules: RulesOpt = None, vocab: VocabOpt = None,
            extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """One round: uplinks, fusion and closure at the roadside unit, downlinks, local closures."""
@@ -178,7 +193,7 @@ def round_(round_file: Annotated[Path, typer.Argument(help="A round file (JSON).
     corpus = load_corpus_or_exit(rules, vocab, (), extend_rules, extend_vocab)
     rnd = load_round_or_exit(round_file, corpus)
     rep = run_round(make_context(corpus), rnd, strategy.value, budget, seed,
-                    _options(objective, prior, priors, family))
+                    _options(objective, prior, priors, family, granularity))
     if output_format is Fmt.json:
         typer.echo(json.dumps(round_json(rep), indent=2))
         return
@@ -200,6 +215,7 @@ def round_json(rep: Any) -> dict:
     return {"round": rep.path, "strategy": rep.strategy, "budget": rep.budget,
             "seed": rep.seed, "objective": rep.options.objective,
             "prior": rep.options.prior.name, "family": rep.options.family,
+            "granularity": rep.options.granularity,
             "full_duties": list(rep.full_duties), "rsu_duties": list(rep.rsu_duties),
             "disagreements": list(rep.disagreements),
             "vehicles": {v.name: {"holds": list(v.holds), "missing": list(v.missing),

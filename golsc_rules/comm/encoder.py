@@ -59,10 +59,11 @@ class Options:
     family: str = "activation"
     prior: Prior = field(default_factory=Prior)
     bundles: bool = True
-    # [choice] a hypothesis per subject ("rule r fires with x1 = e", probability-model.md 9)
-    # or per duty atom ("duty": "rule r fires with x1 = e, x2 = f" for a rule whose duty names
-    # both, MustYield(x, y); per subject for the others)
-    granularity: str = "subject"
+    # [choice] a hypothesis per duty atom ("duty": "rule r fires with x1 = e, x2 = f" for a
+    # rule whose duty names both, MustYield(x, y), per subject for the others; the best
+    # measured, docs/inductive.md) or per subject ("subject": "rule r fires with x1 = e",
+    # probability-model.md 9, the existential over x2)
+    granularity: str = "duty"
     # [choice] weight of a duty the sender proves about itself: it holds that duty already
     # (the paper: rules whose premises one view supports are evaluated locally)
     local_weight: float = 1.0
