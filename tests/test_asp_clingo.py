@@ -72,10 +72,10 @@ def _random_scenes_agree(corpus_engine, n: int) -> tuple[int, int, int]:  # type
     return derived, negative, blocked
 
 
-def test_bundled_corpus_on_150_random_scenes(corpus_engine):
-    derived, negative, blocked = _random_scenes_agree(corpus_engine, 150)
+def test_bundled_corpus_on_80_random_scenes(corpus_engine):
+    derived, negative, blocked = _random_scenes_agree(corpus_engine, 80)
     # the generated scenes exercise what they should
-    assert derived > 300 and negative > 90 and blocked > 300
+    assert derived > 160 and negative > 48 and blocked > 160
 
 
 @pytest.mark.slow

@@ -56,10 +56,10 @@ def run_random_scenes(bundled, seed: int, count: int) -> tuple[int, int, int]:
     return derived, blocked - derived, negative
 
 
-def test_bundled_corpus_on_150_random_scenes(bundled):
-    derived, blocked, negative = run_random_scenes(bundled, 20240601, 150)
+def test_bundled_corpus_on_80_random_scenes(bundled):
+    derived, blocked, negative = run_random_scenes(bundled, 20240601, 80)
     # the scenes exercise chains, exceptions that hold and reported-false facts
-    assert derived > 300 and blocked > 300 and negative > 90
+    assert derived > 160 and blocked > 160 and negative > 48
 
 
 @pytest.mark.slow

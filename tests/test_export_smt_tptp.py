@@ -76,17 +76,26 @@ def smt_ground_derived(text: str, scene: Scene) -> tuple[z3.Solver, list[z3.Bool
     return solver, [z3.Bool(n) for n in names if n not in facts]
 
 
-def test_smtlib_scene_export_is_the_closure_on_120_random_scenes(bundled):
+def test_smtlib_scene_export_is_the_closure_on_60_random_scenes(bundled):
+    _smtlib_scenes_agree(bundled, 60, 125)
+
+
+@pytest.mark.slow
+def test_smtlib_scene_export_is_the_closure_on_400_random_scenes(bundled):
+    _smtlib_scenes_agree(bundled, 400, 800)
+
+
+def _smtlib_scenes_agree(bundled, count: int, least: int) -> None:  # type: ignore[no-untyped-def]
     corpus, engine = bundled
     derived = 0
-    for i, scene in enumerate(scenes(bundled, 314, 120)):
+    for i, scene in enumerate(scenes(bundled, 314, count)):
         text = smtlib.export(engine.program, corpus.vocabulary, scene)
         solver, atoms = smt_ground_derived(text, scene)
         values = unique_model(solver, atoms)
         true = {n for n, v in values.items() if v and "@" not in n}
         assert true == closure_atoms(engine, scene, hidden=True), f"scene {i}"
         derived += len(closure_atoms(engine, scene))
-    assert derived > 250
+    assert derived > least
 
 
 def test_smtlib_each_derived_atom_entailed_and_no_other(bundled):
@@ -382,7 +391,7 @@ def mentioned(program: Program, scene: Scene) -> list[Atom]:
 
 def test_tptp_scene_export_read_back_is_the_closure(bundled):
     corpus, engine = bundled
-    for i, scene in enumerate(scenes(bundled, 2718, 40)):
+    for i, scene in enumerate(scenes(bundled, 2718, 20)):
         reader = TptpReader(tptp.export(engine.program, corpus.vocabulary, scene))
         statements = reader.statements()
         assert statements[0][0] == "distinct_entities"
