@@ -265,11 +265,7 @@ def rule_activation(model: RuleModel, evidence: Evidence, prior: Prior,
     table = cache.first_order(model, prior)
     if lang.pair and lang.T <= MASK_BITS:
         f, v = _pair_cells(subjects, entities, m1, m2, duo)
-        pairs, inverse = np.unique(np.stack([f.ravel(), v.ravel()], axis=1), axis=0,
-                                   return_inverse=True)
-        found = np.array([table[c] if c in table else table.add(c)
-                          for c in map(tuple, pairs.tolist())], dtype=float)
-        p = np.clip(found[inverse.ravel()].reshape(f.shape), 0.0, 1.0)
+        p = np.clip(_lookup(table, f, v), 0.0, 1.0)
         with np.errstate(divide="ignore"):  # p = 1: log(0) = -inf
             terms = np.log1p(-p)
         own = [entities.index(x) for x in subjects]
@@ -328,11 +324,7 @@ def pair_activation(model: RuleModel, evidence: Evidence, prior: Prior,
         table = cache.first_order(model, prior)
         if lang.T <= MASK_BITS:
             f, v = _pair_cells(subjects, entities, m1, m2, duo)
-            pairs, inverse = np.unique(np.stack([f.ravel(), v.ravel()], axis=1), axis=0,
-                                       return_inverse=True)
-            found = np.array([table[c] if c in table else table.add(c)
-                              for c in map(tuple, pairs.tolist())], dtype=float)
-            out = np.clip(found[inverse.ravel()].reshape(f.shape), 0.0, 1.0)
+            out = np.clip(_lookup(table, f, v), 0.0, 1.0)
             out[np.arange(len(subjects)), [entities.index(x) for x in subjects]] = 0.0
             return out
         keys, cells = _cells(lang, subjects, entities, m1, m2, duo)
@@ -347,6 +339,18 @@ def pair_activation(model: RuleModel, evidence: Evidence, prior: Prior,
         if i is not None:
             out[i, col[k[1]]] = p
     return out
+
+
+def _lookup(table: _FirstOrder, f: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """P(antecedent | cube) for each cell of the mask matrices (f, v), from the rule's table
+    (filled on first use): a dictionary lookup per cell, cheaper than grouping the cells first
+    for the few dozen cells of a view."""
+    get = table.get
+    out = []
+    for c in zip(f.ravel().tolist(), v.ravel().tolist()):
+        p = get(c)
+        out.append(table.add(c) if p is None else p)
+    return np.array(out, dtype=float).reshape(f.shape)
 
 
 Masks = dict[str, tuple[int, int]]
@@ -384,14 +388,12 @@ def observations(lang: Language, entities: Sequence[str], values: Values
         keys = tuple(itertools.permutations(entities, 2))
         f, v = _pair_cells(entities, entities, m1, m2, duo)
         off = ~np.eye(len(entities), dtype=bool)  # row-major without the diagonal: the keys
-        pairs, first, inverse = np.unique(np.stack([f[off], v[off]], axis=1), axis=0,
-                                          return_index=True, return_inverse=True)
-        seq = np.argsort(first, kind="stable")  # distinct cubes in order of first appearance
-        rank = np.empty(len(seq), dtype=np.intp)
-        rank[seq] = np.arange(len(seq))
-        which = rank[inverse.ravel()]
-        mult = np.bincount(which, minlength=len(seq)).astype(float)
-        return keys, tuple(cube_of(*map(int, pairs[i])) for i in seq), mult, which
+        first: dict[tuple[int, int], int] = {}  # distinct cubes in order of first appearance
+        cells = zip(f[off].tolist(), v[off].tolist())
+        which = np.fromiter((first.setdefault(c, len(first)) for c in cells), dtype=np.intp,
+                            count=len(keys))
+        mult = np.bincount(which, minlength=len(first)).astype(float)
+        return keys, tuple(cube_of(*c) for c in first), mult, which
     listed, cells = _cells(lang, entities, entities, m1, m2, duo)
     order: dict[tuple[int, int], int] = {}
     which = np.fromiter((order.setdefault(c, len(order)) for c in cells), dtype=np.intp,
