@@ -1,7 +1,9 @@
-"""Format rule files: canonical layout, verified to parse back to the same rules, written atomically."""
+"""Format rule files: canonical layout, verified to parse back to the same rules, written
+atomically, or shown as a unified diff."""
 
 from __future__ import annotations
 
+import difflib
 import os
 import tempfile
 from dataclasses import dataclass
@@ -62,6 +64,16 @@ def format_source(src: Source) -> str:
 def format_path(path: Path, display: str) -> FormatResult:
     src = read_source(path, display)
     return FormatResult(path, src.text, format_source(src))
+
+
+def unified_diff(res: FormatResult, name: str) -> str:
+    """What formatting would change, as a unified diff with `name` on both sides (`patch -p0`
+    applies it); empty when nothing would."""
+    before = res.original.splitlines(keepends=True)
+    after = res.formatted.splitlines(keepends=True)
+    lines = list(difflib.unified_diff(before, after, fromfile=name, tofile=name))
+    return "".join(line if line.endswith("\n") else line + "\n\\ No newline at end of file\n"
+                   for line in lines)
 
 
 def write_atomically(path: Path, text: str) -> None:

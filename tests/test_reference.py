@@ -132,7 +132,8 @@ def test_rule_doc_splits_sections() -> None:
 
 
 # ---- the examples in the docstrings ----------------------------------------------------------
-VOCAB_WORDS = ("sort ", "observable ", "action ", "disjoint ", "exclusive ")
+VOCAB_WORDS = ("sort ", "observable ", "action ", "disjoint ", "exclusive ", "never ",
+               "constraint ")
 HOST_RULE = '''rule TS-999 "Stop for a steady red light"
   handbook "Traffic signals > Solid red"
   fol forall x. FacesRed(x) -> must Stop(x)
@@ -178,6 +179,9 @@ def _codes_of(block: str, code: str, folder: Path, bundled: tuple[Corpus, set[st
     vocab = [corpus_dir() / "vocab"]
     if code == "E120":
         return _fact_codes(block, corpus)
+    if block.startswith("{") and '"vehicles"' in block:  # a replay run record (E170)
+        from golsc_rules.report import parse_record
+        return {d.code for d in parse_record(Source.of("run.json", block), "run")[1]}
     if block.startswith("{") and '"views"' in block:
         _, diags = parse_round(Source.of("round.json", block), corpus.vocabulary)
         return {d.code for d in diags}

@@ -32,6 +32,7 @@ from golsc_rules.cli.common import (
 from golsc_rules.errors import GolscError
 from golsc_rules.lint import render as lint_render
 from golsc_rules.lint.registry import unknown_selectors
+from golsc_rules.lint.runner import LintResult
 from golsc_rules.lint.runner import lint as run_lint
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
@@ -117,13 +118,22 @@ def main(debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of
 def lint(paths: PathsArg = None, vocab: VocabOpt = None, extend_rules: ExtendRulesOpt = None,
          extend_vocab: ExtendVocabOpt = None,
          select: Annotated[Optional[list[str]], typer.Option(
-             "--select", help="Report only these codes or prefixes (comma-separated).")] = None,
+             "--select", help="Report only these codes or prefixes (comma-separated); files "
+             "that cannot be read or parsed are always reported.")] = None,
          ignore: Annotated[Optional[list[str]], typer.Option(
              "--ignore", help="Do not report these codes or prefixes (comma-separated).")] = None,
          output_format: Annotated[LintFormat, typer.Option(
              "--format", help="Output format.")] = LintFormat.text,
          deep: Annotated[bool, typer.Option("--deep", help="Also run the checks that need Z3.")]
-         = False) -> None:
+         = False,
+         exit_zero: Annotated[bool, typer.Option(
+             "--exit-zero", help="Exit 0 even when there are findings.")] = False,
+         statistics: Annotated[bool, typer.Option(
+             "--statistics", help="Print the number of findings per code instead of the "
+             "findings (text or json).")] = False,
+         fix: Annotated[bool, typer.Option(
+             "--fix", help="Apply the certain fixes (a misspelt predicate with one close "
+             "declared name), in files that then lint with fewer errors.")] = False) -> None:
     """Check rule files: syntax, vocabulary, sorts, variables, citations. Exit 1 on findings."""
     config = session_config()
     sel = _split(select) if select is not None else list(config.select or ())
@@ -133,44 +143,99 @@ def lint(paths: PathsArg = None, vocab: VocabOpt = None, extend_rules: ExtendRul
         typer.echo(f"error: unknown lint code or prefix: {', '.join(bad)}", err=True)
         typer.echo("  help: `golsc-rules rules` lists the codes", err=True)
         raise typer.Exit(EXIT_USAGE)
+    if statistics and output_format not in (LintFormat.text, LintFormat.json):
+        typer.echo("error: --statistics prints text or json", err=True)
+        typer.echo("  help: drop --format, or use --format json", err=True)
+        raise typer.Exit(EXIT_USAGE)
     choice = corpus_choice(paths, vocab, extend_rules, extend_vocab)
-    try:
-        result = run_lint(choice.rule_paths(), choice.vocab_paths(), sel, ign, deep)
-    except GolscError as exc:
-        say_corpus(choice)
-        _fail(exc)
+    ignored_in = config.ignored if config.per_file_ignores else None
+
+    def run() -> LintResult:
+        try:
+            return run_lint(choice.rule_paths(), choice.vocab_paths(), sel, ign, deep,
+                            ignored_in)
+        except GolscError as exc:
+            say_corpus(choice)
+            _fail(exc)
+            raise  # unreachable: _fail exits
+
+    result = run()
     say_corpus(choice, result.corpus)
-    if config.per_file_ignores:
-        kept = (d for d in result.diagnostics
-                if not config.ignored(d.code, d.span.path if d.span else None))
-        result = type(result)(result.corpus, tuple(kept))
+    fixed = _lint_fix(result) if fix else None
+    if fixed:
+        result = run()
+    _lint_report(result, output_format, statistics, fixed)
+    raise typer.Exit(EXIT_FINDINGS if result.diagnostics and not exit_zero else EXIT_CLEAN)
+
+
+def _lint_fix(result: LintResult) -> int:
+    """Write the certain fixes; say which files were left as they are, and why (stderr).
+    Returns the number of findings fixed."""
+    from golsc_rules.lint.fix import plan, write_fixes
+
+    done = write_fixes(plan(result.diagnostics, result.corpus), result.corpus)
+    for f in done:
+        if not f.written:
+            renames = ", ".join(f"{e.old} -> {e.new}" for e in f.edits)
+            typer.echo(f"{f.path}: not fixed ({renames}): {f.reason}", err=True)
+    return sum(len(f.edits) for f in done if f.written)
+
+
+def _lint_report(result: LintResult, output_format: LintFormat, statistics: bool,
+                 fixed: int | None) -> None:
+    """The findings (or their statistics) in the format asked for; in text, then how many
+    have a fix (unless --fix ran: `fixed` is None without it) and the summary line last."""
+    from golsc_rules.lint.fix import fixable
+
+    can_fix = fixable(result.diagnostics, result.corpus)
+    if statistics:
+        _lint_statistics(result, output_format, {d.code for d in can_fix})
+    else:
+        _lint_findings(result, output_format)
+    if output_format is not LintFormat.text:
+        if fixed:
+            typer.echo(f"fixed {plural(fixed, 'finding')}", err=True)
+        return
+    if fixed:
+        typer.echo(f"fixed {plural(fixed, 'finding')}")
+    if can_fix and fixed is None:
+        typer.echo(f"{plural(len(can_fix), 'finding')} fixable with `golsc-rules lint --fix`")
+    typer.echo(f"{_count(len(result.corpus.rules), 'rule')} in "
+               f"{_count(len(result.corpus.files), 'file')}: "
+               f"{_count(result.errors, 'error')}, {_count(result.warnings, 'warning')}")
+
+
+def _lint_statistics(result: LintResult, output_format: LintFormat, fixable: set[str]) -> None:
+    rows = lint_render.statistics(result.diagnostics, fixable)
+    if output_format is LintFormat.json:
+        typer.echo(lint_render.render_statistics_json(rows))
+    elif rows:
+        typer.echo(lint_render.render_statistics_text(rows))
+        typer.echo("")
+
+
+def _lint_findings(result: LintResult, output_format: LintFormat) -> None:
     diags = result.diagnostics
-    if output_format is LintFormat.text:
-        lookup = result.corpus.source
-        if diags:
-            typer.echo(lint_render.render_text(diags, source_lookup(result.corpus)))
-            typer.echo("")
-        typer.echo(f"{_count(len(result.corpus.rules), 'rule')} in "
-                   f"{_count(len(result.corpus.files), 'file')}: "
-                   f"{_count(result.errors, 'error')}, {_count(result.warnings, 'warning')}")
-        del lookup
+    if output_format is LintFormat.text and diags:
+        typer.echo(lint_render.render_text(diags, source_lookup(result.corpus)))
+        typer.echo("")
     elif output_format is LintFormat.json:
         typer.echo(lint_render.render_json(diags))
     elif output_format is LintFormat.sarif:
         typer.echo(lint_render.render_sarif(diags))
-    else:
-        out = lint_render.render_github(diags)
-        if out:
-            typer.echo(out)
-    raise typer.Exit(EXIT_FINDINGS if diags else EXIT_CLEAN)
+    elif output_format is LintFormat.github and diags:
+        typer.echo(lint_render.render_github(diags))
 
 
 @app.command()
 def fmt(paths: PathsArg = None,
         check: Annotated[bool, typer.Option("--check", help="Change nothing; exit 1 if a file "
-                                            "would be reformatted.")] = False) -> None:
+                                            "would be reformatted.")] = False,
+        diff: Annotated[bool, typer.Option("--diff", help="Change nothing; print a unified diff "
+                                           "of what would change and exit 1 if a file would "
+                                           "be reformatted.")] = False) -> None:
     """Rewrite rule files in the canonical layout (atomically, only if the rules stay the same)."""
-    from golsc_rules.fmt import format_path, write_atomically
+    from golsc_rules.fmt import format_path, unified_diff, write_atomically
     from golsc_rules.ir.corpus import display_path, find_files
 
     targets = find_files(paths or configured_rule_paths(), ".rules")
@@ -193,15 +258,19 @@ def fmt(paths: PathsArg = None,
             continue
         if res.changed:
             changed += 1
-            if check:
+            if diff:
+                typer.echo(unified_diff(res, name), nl=False)
+            elif check:
                 typer.echo(f"would reformat {name}")
             else:
                 write_atomically(path, res.formatted)
                 typer.echo(f"reformatted {name}")
-    verb = "would be reformatted" if check else "reformatted"
+    verb = "would be reformatted" if check or diff else "reformatted"
+    # under --diff, standard output is only the patch
     typer.echo(f"{plural(changed, 'file')} {verb}, "
-               f"{len(targets) - changed - failed} unchanged, {failed} could not be parsed")
-    raise typer.Exit(EXIT_FINDINGS if failed or (check and changed) else EXIT_CLEAN)
+               f"{len(targets) - changed - failed} unchanged, {failed} could not be parsed",
+               err=diff)
+    raise typer.Exit(EXIT_FINDINGS if failed or ((check or diff) and changed) else EXIT_CLEAN)
 
 
 def _usage(message: str):  # type: ignore[no-untyped-def]
@@ -346,7 +415,8 @@ def lint_rules() -> None:
 # Commands of the back-end layers, each module registering its commands on `app`.
 _COMMAND_MODULES = ("golsc_rules.cli.closure_cmd", "golsc_rules.cli.prove_cmd",
                     "golsc_rules.cli.test_cmd", "golsc_rules.cli.comm_cmd",
-                    "golsc_rules.cli.replay_cmd")
+                    "golsc_rules.cli.replay_cmd", "golsc_rules.cli.lsp_cmd",
+                    "golsc_rules.cli.report_cmd")
 
 
 def _register_commands() -> None:

@@ -21,8 +21,16 @@ def all_rules() -> dict[str, type[LintRule]]:
     return dict(sorted(found.items()))
 
 
+# A file that could not be read or parsed: never hidden by --select, --ignore, per-file
+# ignores or `# noqa` (as ruff reports invalid syntax under any selection).
+ALWAYS_REPORTED = frozenset({"E100", "E101", "E102", "E104", "E105", "E106", "E110"})
+
+
 def selected(code: str, select: list[str], ignore: list[str]) -> bool:
-    """A code is reported when a select prefix matches (or none is given) and no ignore does."""
+    """A code is reported when a select prefix matches (or none is given) and no ignore does;
+    the codes of ALWAYS_REPORTED always are."""
+    if code in ALWAYS_REPORTED:
+        return True
     if select and not any(code.startswith(s) for s in select):
         return False
     return not any(code.startswith(i) for i in ignore)

@@ -1,9 +1,11 @@
-"""Diagnostic renderers: text (with source line and caret), json, sarif and github."""
+"""Diagnostic renderers: text (with source line and caret), json, sarif and github, and the
+`--statistics` table."""
 
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Sequence
+from collections import Counter
+from collections.abc import Callable, Collection, Sequence
 
 from golsc_rules import __version__
 from golsc_rules.errors import Diagnostic
@@ -82,3 +84,25 @@ def render_sarif(diags: Sequence[Diagnostic]) -> str:
            "runs": [{"tool": {"driver": {"name": "golsc-rules", "version": __version__,
                                          "rules": rules}}, "results": results}]}
     return json.dumps(doc, indent=2, ensure_ascii=False)
+
+
+def statistics(diags: Sequence[Diagnostic], fixable: Collection[str] = ()
+               ) -> list[tuple[str, str, int, bool]]:
+    """(code, name, count, fixable) per code, the most frequent first, then by code."""
+    counts = Counter(d.code for d in diags)
+    rules = all_rules()
+    rows = [(code, rules[code].name if code in rules else "", n, code in fixable)
+            for code, n in counts.items()]
+    return sorted(rows, key=lambda r: (-r[2], r[0]))
+
+
+def render_statistics_text(rows: Sequence[tuple[str, str, int, bool]]) -> str:
+    """ruff's `--statistics`: count, code, `[*]` when `--fix` can fix some of them, name."""
+    width = max((len(str(n)) for _, _, n, _ in rows), default=1)
+    return "\n".join(f"{n:>{width}}  {code}  {'[*]' if fix else '   '} {name}"
+                     for code, name, n, fix in rows)
+
+
+def render_statistics_json(rows: Sequence[tuple[str, str, int, bool]]) -> str:
+    return json.dumps([{"code": code, "name": name, "count": n, "fixable": fix}
+                       for code, name, n, fix in rows], indent=2)
