@@ -327,7 +327,8 @@ def pair_activation(model: RuleModel, evidence: Evidence, prior: Prior,
             out = np.clip(_lookup(table, f, v), 0.0, 1.0)
             out[np.arange(len(subjects)), [entities.index(x) for x in subjects]] = 0.0
             return out
-        keys, cells = _cells(lang, subjects, entities, m1, m2, duo)
+        listed, cells = _cells(lang, subjects, entities, m1, m2, duo)
+        keys: Sequence[tuple[str, ...]] = listed
         p_obs = np.clip(np.array([table[c] if c in table else table.add(c) for c in cells],
                                  dtype=float), 0.0, 1.0)
     else:
@@ -389,9 +390,9 @@ def observations(lang: Language, entities: Sequence[str], values: Values
         f, v = _pair_cells(entities, entities, m1, m2, duo)
         off = ~np.eye(len(entities), dtype=bool)  # row-major without the diagonal: the keys
         first: dict[tuple[int, int], int] = {}  # distinct cubes in order of first appearance
-        cells = zip(f[off].tolist(), v[off].tolist())
-        which = np.fromiter((first.setdefault(c, len(first)) for c in cells), dtype=np.intp,
-                            count=len(keys))
+        pair_cells = zip(f[off].tolist(), v[off].tolist())
+        which = np.fromiter((first.setdefault(c, len(first)) for c in pair_cells),
+                            dtype=np.intp, count=len(keys))
         mult = np.bincount(which, minlength=len(first)).astype(float)
         return keys, tuple(cube_of(*c) for c in first), mult, which
     listed, cells = _cells(lang, entities, entities, m1, m2, duo)
