@@ -106,7 +106,8 @@ def vocabulary_page(vocab: Vocabulary) -> str:
     lines = ["# Vocabulary reference", "",
              (f"The bundled vocabulary (`corpus/vocab/*.vocab`): {len(vocab.sorts)} sorts, "
              f"{len(observables)} observable predicates, {len(actions)} actions and "
-             f"{len(vocab.exclusions)} integrity constraints. `docs/language.md` describes the "
+             f"{len(vocab.exclusions) + len(vocab.constraints)} integrity constraints. "
+             "`docs/language.md` describes the "
              "language these are written in."), ""]
     lines += _sorts_section(vocab)
     lines += _disjoint_section(vocab)
@@ -133,6 +134,10 @@ def vocabulary_page(vocab: Vocabulary) -> str:
         fol = f"`exclusive {_pattern(e.left)}, {_pattern(e.right)}`"
         left, right = _pattern_reading(vocab, e.left), _pattern_reading(vocab, e.right)
         lines.append(f"| {fol} | not both {left} and {right} |")
+    for c in vocab.constraints:  # `never` and `constraint` declarations (docs/semantics.md)
+        parts = [_pattern_reading(vocab, x.pattern) + (" reported false" if x.negated else "")
+                 for x in c.lits]
+        lines.append(f"| `{c}` | not all of {', '.join(parts[:-1])} and {parts[-1]} |")
     lines += ["", GENERATED, ""]
     return "\n".join(lines)
 

@@ -3,7 +3,7 @@
 observables, 1-4 premises, ~10% negated premises, chains 3-5 deep).
 
 Scenes are well-sorted and consistent: no literal with its negation, no violated observable
-`exclusive` constraint, no sort-predicate facts beyond those of the entities' sorts.
+`exclusive` or `never` constraint, no sort-predicate facts beyond those of the entities' sorts.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from golsc_rules.ir.facts import GroundLiteral
 from golsc_rules.ir.program import Clause, Kind, Program, is_auxiliary
 from golsc_rules.ir.rules import Citation, Rule, RuleLogic
 from golsc_rules.ir.scene import Scene, sort_facts
-from golsc_rules.ir.vocabulary import Predicate, Sort, Template, Vocabulary, camel
+from golsc_rules.ir.vocabulary import NeverLit, Predicate, Sort, Template, Vocabulary, camel
 
 
 # ---- scenes -----------------------------------------------------------------------------------
@@ -33,6 +33,7 @@ class _SceneBuilder:
     facts: dict[tuple[str, tuple[str, ...]], bool] = field(default_factory=dict)
     _fit: dict[tuple[str, ...], list[str]] = field(default_factory=dict)
     _positive: dict[str, list[tuple[str, ...]]] = field(default_factory=dict)
+    _named: dict[str, list[tuple[str, ...]]] = field(default_factory=dict)  # `P` / `~P` -> args
 
     def fits(self, entity: str, sort: str) -> bool:
         return self.vocab.is_subsort(self.entities[entity], sort)
@@ -53,9 +54,10 @@ class _SceneBuilder:
             return False
         if (pred, args) in self.facts:
             return self.facts[(pred, args)] == negated
-        if not negated and self._excluded(pred, args):
+        if not negated and self._excluded(pred, args) or self._breaks(pred, args, negated):
             return False
         self.facts[(pred, args)] = negated
+        self._named.setdefault(("~" if negated else "") + pred, []).append(args)
         if not negated:
             self._positive.setdefault(pred, []).append(args)
         return True
@@ -74,10 +76,44 @@ class _SceneBuilder:
                         return True
         return False
 
+    def _breaks(self, pred: str, args: tuple[str, ...], negated: bool) -> bool:
+        """Would the fact complete an instance of a `never` constraint?"""
+        name = ("~" if negated else "") + pred
+        for c in self.vocab.constraints:
+            for i, lit in enumerate(c.lits):
+                if lit.name != name:
+                    continue
+                env: dict[str, str] = {}
+                if _agrees_into(env, lit.pattern.args, args) and \
+                        self._holds(c.lits[:i] + c.lits[i + 1:], env):
+                    return True
+        return False
+
+    def _holds(self, lits: tuple[NeverLit, ...], env: dict[str, str]) -> bool:
+        if not lits:
+            return True
+        lit, rest = lits[0], lits[1:]
+        p = self.vocab.predicates.get(lit.pattern.pred)
+        if p is not None and p.sort_of is not None:
+            var = lit.pattern.args[0]
+            return any(self.fits(e, p.sort_of) and self._holds(rest, {**env, var: e})
+                       for e in ([env[var]] if var in env else self.entities))
+        for values in self._named.get(lit.name, ()):
+            new = dict(env)
+            if _agrees_into(new, lit.pattern.args, values) and self._holds(rest, new):
+                return True
+        return False
+
     def scene(self, path: str = "<generated>") -> Scene:
         lits = sort_facts(self.vocab, self.entities)
         lits += [GroundLiteral(F.Atom(p, a), neg) for (p, a), neg in self.facts.items()]
         return Scene(tuple(self.entities.items()), tuple(dict.fromkeys(lits)), path)
+
+
+def _agrees_into(env: dict[str, str], variables: tuple[str, ...], values: tuple[str, ...]
+                 ) -> bool:
+    """Extend env in place so that the variables take the values; False on a clash."""
+    return all(env.setdefault(v, a) == a for v, a in zip(variables, values))
 
 
 def _agrees(binding: dict[str, str], variables: tuple[str, ...], values: tuple[str, ...]) -> bool:

@@ -24,6 +24,7 @@ from golsc_rules.ir.scene import (
     _locate,
     _parse_fact,
     check_entities,
+    constraint_violations,
     duplicate_keys,
     first_char,
     key_at,
@@ -50,7 +51,7 @@ class Disagreement:
 
     atoms: tuple[GroundLiteral, ...]  # P(a), ~P(a) (negation) or two exclusive atoms
     sources: tuple[tuple[str, ...], ...]  # for each literal, who reported it
-    kind: str  # "negation" or "exclusive"
+    kind: str  # "negation", "exclusive" or "constraint" (a two-literal `never`)
 
     def __str__(self) -> str:
         return " vs ".join(f"{a} ({', '.join(s)})" for a, s in zip(self.atoms, self.sources))
@@ -127,7 +128,23 @@ def find_disagreements(vocab: Vocabulary | None, sources: Sources) -> tuple[Disa
             x, y = sorted((a, b), key=_text)
             out.append(Disagreement((first[GroundLiteral(x)], first[GroundLiteral(y)]),
                                     (tuple(pos[x]), tuple(pos[y])), "exclusive"))
+        out.extend(_constraint_disagreements(vocab, first, pos, neg))
     return tuple(sorted(out, key=lambda d: (tuple(str(a) for a in d.atoms), d.kind)))
+
+
+def _constraint_disagreements(vocab: Vocabulary, first: dict[GroundLiteral, GroundLiteral],
+                              pos: dict[Atom, list[str]], neg: dict[Atom, list[str]]
+                              ) -> list[Disagreement]:
+    """Two literals of different sources that a two-literal `never` forbids together (fusion
+    keeps one of two; a longer constraint broken only across sources is not recorded)."""
+    out = []
+    for _, found in constraint_violations(vocab, list(first)):
+        if len(found) != 2 or found[0] == found[1]:
+            continue
+        x, y = sorted(found, key=str)
+        who = tuple(tuple((neg if f.negated else pos)[f.atom]) for f in (x, y))
+        out.append(Disagreement((first[x], first[y]), who, "constraint"))
+    return out
 
 
 def exclusive_pairs(vocab: Vocabulary, atoms: Iterable[Atom]

@@ -15,7 +15,7 @@ from pathlib import Path
 from golsc_rules.errors import Diagnostic, GolscError, Span, error
 from golsc_rules.ir.facts import GroundLiteral, from_fol
 from golsc_rules.ir.formula import Atom
-from golsc_rules.ir.vocabulary import Vocabulary
+from golsc_rules.ir.vocabulary import Never, Vocabulary
 from golsc_rules.syntax.fol import parse_literals
 from golsc_rules.syntax.source import Source, decode_source
 
@@ -292,6 +292,50 @@ def _check_consistency(vocab: Vocabulary, facts: list[GroundLiteral], where: str
                                  f"({', '.join(a.args)}) exclude each other{where}",
                                  spans.get(other) or spans.get(a),
                                  "the vocabulary declares them exclusive; remove one"))
+    return out + _check_constraints(vocab, facts)
+
+
+def constraint_violations(vocab: Vocabulary, facts: list[GroundLiteral]
+                          ) -> list[tuple[Never, tuple[GroundLiteral, ...]]]:
+    """Each instance of a `never` constraint whose literals are all among the facts, once per
+    set of facts (a symmetric constraint is reported once), in the constraints' order."""
+    index: dict[str, list[GroundLiteral]] = {}
+    for f in dict.fromkeys(facts):
+        if f.modality is None:
+            index.setdefault(("~" if f.negated else "") + f.atom.pred, []).append(f)
+    seen: set[frozenset[GroundLiteral]] = set()
+    out: list[tuple[Never, tuple[GroundLiteral, ...]]] = []
+    for c in vocab.constraints:
+        for found in _instances(c, 0, {}, index):
+            key = frozenset(found)
+            if key not in seen:
+                seen.add(key)
+                out.append((c, found))
+    return out
+
+
+def _instances(c: Never, i: int, env: dict[str, str], index: dict[str, list[GroundLiteral]]
+               ) -> list[tuple[GroundLiteral, ...]]:
+    """The facts that match literals i.. of c under env (a small backtracking join)."""
+    if i == len(c.lits):
+        return [()]
+    lit = c.lits[i]
+    out: list[tuple[GroundLiteral, ...]] = []
+    for f in index.get(lit.name, ()):
+        new = dict(env)
+        if all(new.setdefault(v, a) == a for v, a in zip(lit.pattern.args, f.atom.args)):
+            out.extend((f, *rest) for rest in _instances(c, i + 1, new, index))
+    return out
+
+
+def _check_constraints(vocab: Vocabulary, facts: list[GroundLiteral]) -> list[Diagnostic]:
+    out: list[Diagnostic] = []
+    for c, found in constraint_violations(vocab, facts):
+        where = f" (declared at {c.span})" if c.span else ""
+        span = next((f.span for f in reversed(found) if f.span is not None), None)
+        out.append(error("E139", f"{', '.join(str(f) for f in found)} break the constraint "
+                         f"`{c}`{where}", span, "the vocabulary says these facts cannot hold "
+                         "together; correct the scene, or the constraint if the scene is right"))
     return out
 
 

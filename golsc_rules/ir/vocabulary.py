@@ -14,8 +14,10 @@ from golsc_rules.errors import Diagnostic, GolscError, Span, error
 from golsc_rules.ir.formula import MODAL_PREFIXES, Atom, Modal, Modality
 from golsc_rules.syntax.source import read_source
 from golsc_rules.syntax.vocab import (
+    CLit,
     DisjointDecl,
     ExclusiveDecl,
+    NeverDecl,
     PredicateDecl,
     SortDecl,
     VLit,
@@ -89,12 +91,46 @@ class Exclusion:
 
 
 @dataclass(frozen=True)
+class NeverLit:
+    """A literal of an integrity constraint: an observable pattern, reported true or (with
+    `negated`) reported false."""
+
+    negated: bool
+    pattern: Pattern
+
+    @property
+    def name(self) -> str:
+        """The scene atom's name: `P`, or `~P` for the reported-false twin."""
+        return ("~" if self.negated else "") + self.pattern.pred
+
+    def __str__(self) -> str:
+        return f"{self.name}({', '.join(self.pattern.args)})"
+
+
+@dataclass(frozen=True)
+class Never:
+    """Literals over at most two entities that no valid scene reports together
+    (`never A(x) & ~B(x)`; `constraint A(x) -> B(x)` is `never A(x) & ~B(x)`)."""
+
+    lits: tuple[NeverLit, ...]
+    span: Span | None = field(default=None, compare=False)
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        return tuple(dict.fromkeys(a for x in self.lits for a in x.pattern.args))
+
+    def __str__(self) -> str:
+        return "never " + " & ".join(str(x) for x in self.lits)
+
+
+@dataclass(frozen=True)
 class Vocabulary:
     sorts: dict[str, Sort]
     predicates: dict[str, Predicate]
     disjoint: frozenset[frozenset[str]]
     exclusions: tuple[Exclusion, ...]
     files: tuple[str, ...] = ()
+    constraints: tuple[Never, ...] = ()  # the `never` and `constraint` declarations
 
     # ---- sorts --------------------------------------------------------------------------
     def ancestors(self, sort: str) -> list[str]:
@@ -222,6 +258,7 @@ class _Builder:
         self.preds: dict[str, Predicate] = {}
         self.disjoint: set[frozenset[str]] = set()
         self.exclusive: list[ExclusiveDecl] = []
+        self.nevers: list[NeverDecl] = []
         self.pred_decls: list[PredicateDecl] = []
         self.diags: list[Diagnostic] = []
 
@@ -329,6 +366,44 @@ class _Builder:
                                    "observable"))
         return Pattern(modality, v.pred, v.args)
 
+    def never_lit(self, v: CLit) -> NeverLit:
+        p = self.preds.get(v.pred)
+        if p is None:
+            found = difflib.get_close_matches(v.pred, list(self.preds), n=1)
+            raise GolscError(error("V201", f"unknown predicate '{v.pred}'", v.span,
+                                   f"did you mean '{found[0]}'?" if found else "declare it"))
+        if len(v.args) != p.arity:
+            raise GolscError(error("V202", f"'{v.pred}' takes {p.arity} arguments, not "
+                                   f"{len(v.args)}", v.span, "fix the argument list"))
+        if not p.observable:
+            raise GolscError(error("V219", f"'{v.pred}' is an action: a constraint is over "
+                                   "observables", v.span, "state what cannot be observed; "
+                                   "duties that exclude each other are an `exclusive`"))
+        if v.negated and p.sort_of is not None:
+            raise GolscError(error("V219", f"'~{v.pred}' negates a sort, which scenes never "
+                                   "report", v.span, "use a sort that is declared `disjoint`"))
+        return NeverLit(v.negated, Pattern(None, v.pred, v.args))
+
+    def never(self, d: NeverDecl) -> Never:
+        c = Never(tuple(self.never_lit(v) for v in d.lits), d.span)
+        if all(self.preds[x.pattern.pred].sort_of is not None for x in c.lits):
+            raise GolscError(error("V219", "the constraint is over sorts only", d.span,
+                                   "declare the sorts `disjoint` instead"))
+        if len(c.variables) > 2:
+            raise GolscError(error("V219", f"the constraint has {len(c.variables)} variables; "
+                                   "constraints are over one or two entities", d.span,
+                                   "split it, or state it with two variables"))
+        return c
+
+    def constraints(self) -> list[Never]:
+        out = []
+        for d in self.nevers:
+            try:
+                out.append(self.never(d))
+            except GolscError as exc:
+                self.diags.extend(exc.diagnostics)
+        return out
+
     def exclusions(self) -> list[Exclusion]:
         out = []
         for d in self.exclusive:
@@ -361,6 +436,9 @@ def build_vocabulary(paths: list[Path], display: dict[Path, str] | None = None
             b._try(b.predicate, d)
         elif isinstance(d, ExclusiveDecl):
             b.exclusive.append(d)
+        elif isinstance(d, NeverDecl):
+            b.nevers.append(d)
     vocab = Vocabulary(dict(b.sorts), dict(b.preds), frozenset(b.disjoint),
-                       tuple(b.exclusions()), tuple(str(p) for p in paths))
+                       tuple(b.exclusions()), tuple(str(p) for p in paths),
+                       tuple(b.constraints()))
     return vocab, b.diags

@@ -11,7 +11,7 @@ from typing import TypeAlias
 import z3
 
 from golsc_rules.ir.program import Auxiliary, Clause, Kind, Lit, Program
-from golsc_rules.ir.vocabulary import Vocabulary
+from golsc_rules.ir.vocabulary import NeverLit, Vocabulary
 from golsc_rules.logic.ground import Key, all_of, any_of
 from golsc_rules.logic.solver import new_solver
 from golsc_rules.logic.theory import (
@@ -155,6 +155,19 @@ class Classical:
                 for left, right in self._pattern_pairs(Constraint(ex.left, ex.right)):
                     if left in self.atoms and right in self.atoms:
                         self.solver.add(z3.Not(z3.And(self.atoms[left], self.atoms[right])))
+        for c in self.vocab.constraints:
+            for values in itertools.product(range(self.k), repeat=len(c.variables)):
+                lits = [self._never_lit(x, dict(zip(c.variables, values))) for x in c.lits]
+                if all(v is not None and v is not False for v in lits):
+                    self.solver.add(_negate(all_of([v for v in lits if v is not True])))
+
+    def _never_lit(self, x: NeverLit, env: dict[str, int]) -> Value | None:
+        """A constraint literal over the witnesses, None when no clause uses its atom."""
+        args = tuple(env[a] for a in x.pattern.args)
+        p = self.vocab.predicates.get(x.pattern.pred)
+        if p is not None and p.sort_of is not None:
+            return self.subsort(self.sorts[args[0]], p.sort_of)
+        return self.atoms.get((x.name, args))
 
     def _pattern_pairs(self, c: Constraint) -> Iterator[tuple[Key, Key]]:
         names = list(dict.fromkeys(c.left.args + c.right.args))

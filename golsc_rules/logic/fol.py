@@ -138,7 +138,8 @@ class FolEncoding:
     # ---- axioms -----------------------------------------------------------------------------
     def axioms(self) -> list[z3.BoolRef]:
         """What every valid scene satisfies: well-sorted facts, no fact with its negation,
-        the observable exclusions, and no entity of a sort declared disjoint from an ancestor."""
+        the observable exclusions and constraints, and no entity of a sort declared disjoint
+        from an ancestor."""
         out: list[z3.BoolRef] = []
         for p in self.vocab.predicates.values():
             if not p.observable or p.sort_of is not None:
@@ -151,6 +152,10 @@ class FolEncoding:
         for ex in self.vocab.exclusions:
             if ex.left.modality is None and ex.right.modality is None:
                 out.append(self.exclusion(ex.left, ex.right))
+        for c in self.vocab.constraints:
+            env = {v: self.var(v) for v in c.variables}
+            both = z3.And([self.atom(x.name, [env[a] for a in x.pattern.args]) for x in c.lits])
+            out.append(z3.ForAll(list(env.values()), z3.Not(both)))
         x = self.var("e")
         for s in empty_sorts(self.vocab):
             out.append(z3.ForAll([x], z3.Not(self.sort_of(x) == self.kind[s])))

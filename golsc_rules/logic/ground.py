@@ -27,7 +27,7 @@ import z3
 
 from golsc_rules.ir.program import Clause, Kind, Lit, Program
 from golsc_rules.ir.scene import Scene
-from golsc_rules.ir.vocabulary import Pattern, Vocabulary
+from golsc_rules.ir.vocabulary import NeverLit, Pattern, Vocabulary
 from golsc_rules.logic.solver import new_solver
 from golsc_rules.logic.theory import empty_sorts
 
@@ -264,6 +264,18 @@ class Grounding:
                 a, b = self._pattern(ex.left, env), self._pattern(ex.right, env)
                 if a is not None and b is not None:
                     self.solver.add(z3.Not(z3.And(a, b)))
+        for c in self.vocab.constraints:
+            for values in itertools.product(range(self.k), repeat=len(c.variables)):
+                env = dict(zip(c.variables, values))
+                lits = [self._never_lit(x, env) for x in c.lits]
+                if all(v is not None and v is not False for v in lits):
+                    self.solver.add(z3.Not(all_of([v for v in lits if v is not True])))
+
+    def _never_lit(self, x: NeverLit, env: dict[str, int]) -> z3.BoolRef | bool | None:
+        """A constraint literal's scene atom, None when the grounding does not use it."""
+        if x.negated:
+            return self.edb.get((x.name, tuple(env[a] for a in x.pattern.args)))
+        return self._pattern(x.pattern, env)
 
     def _pattern(self, p: Pattern, env: dict[str, int]) -> z3.BoolRef | None:
         args = tuple(env[a] for a in p.args)

@@ -56,6 +56,26 @@ class ExclusiveDecl:
 
 
 @dataclass(frozen=True)
+class CLit:
+    """A literal of an integrity constraint: an observable atom, `~` for reported false."""
+
+    negated: bool
+    pred: str
+    args: tuple[str, ...]
+    span: Span
+
+
+@dataclass(frozen=True)
+class NeverDecl:
+    """`never A & B & ...` (the literals are never reported together); `constraint A & B -> C`
+    is read as `never A & B & ~C` (`implies` keeps the consequent's position for messages)."""
+
+    lits: tuple[CLit, ...]
+    span: Span
+    implies: bool = False
+
+
+@dataclass(frozen=True)
 class VocabFile:
     path: str
     items: tuple[Any, ...] = field(default=())
@@ -115,6 +135,22 @@ class _ToDecls(Transformer[Token, Any]):
     @v_args(meta=True)
     def exclusive_decl(self, meta: Any, items: list[VLit]) -> ExclusiveDecl:
         return ExclusiveDecl(items[0], items[1], self._ms(meta))
+
+    @v_args(meta=True)
+    def clit(self, meta: Any, items: list[Token]) -> CLit:
+        negated = items[0].type == "TILDE"
+        rest = items[1:] if negated else items
+        return CLit(negated, str(rest[0]), tuple(str(t) for t in rest[1:]), self._ms(meta))
+
+    @v_args(meta=True)
+    def never_decl(self, meta: Any, items: list[CLit]) -> NeverDecl:
+        return NeverDecl(tuple(items), self._ms(meta))
+
+    @v_args(meta=True)
+    def constraint_decl(self, meta: Any, items: list[CLit]) -> NeverDecl:
+        *body, last = items
+        flipped = CLit(not last.negated, last.pred, last.args, last.span)
+        return NeverDecl((*body, flipped), self._ms(meta), True)
 
     def start(self, items: list[Any]) -> tuple[Any, ...]:
         return tuple(items)
