@@ -172,10 +172,23 @@ def test_uniform_is_seeded(ctx) -> None:  # type: ignore[no-untyped-def]
     assert all(len(v.uplink) == 10 for v in one.vehicles)
 
 
-def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+def _process(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-c", "from golsc_rules.cli.main import run; run()",
                            *args],
                           capture_output=True, text=True, cwd=ROOT)
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    """The command in this process (typer's runner): a process start costs a second."""
+    from typer.testing import CliRunner
+
+    from golsc_rules.cli.main import app
+
+    result = CliRunner().invoke(app, list(args))
+    assert result.exception is None or isinstance(result.exception, SystemExit), \
+        repr(result.exception)
+    return subprocess.CompletedProcess(list(args), result.exit_code, result.stdout,
+                                       result.stderr)
 
 
 def test_round_command_json_fields_and_bytes(tmp_path: Path) -> None:
@@ -193,7 +206,7 @@ def test_round_command_json_fields_and_bytes(tmp_path: Path) -> None:
     assert semantic[0] == semantic[1] and json.loads(semantic[0])["strategy"] == "semantic"
     bad = tmp_path / "bad.json"
     bad.write_text('{"entities": {"v1": "vehicle"}, "views": {"v1": ["Stoped(v1)"]}}')
-    out = _cli("round", str(bad))
+    out = _process("round", str(bad))  # a real process: the exit code and no traceback
     assert out.returncode == 2 and "bad.json:1:" in out.stderr and "Traceback" not in out.stderr
 
 

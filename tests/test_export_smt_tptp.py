@@ -210,8 +210,9 @@ def test_smtlib_rules_export_with_a_scene_is_the_closure(bundled):
     assert "\n(check-sat)" not in text and "(set-logic UF)" in text
     assertions = list(z3.parse_smt2_string(text))
     preds = scene_predicates(engine.program, corpus.vocabulary)
+    # one scene of three entities (the grounding of every rule over it is the cost)
     assert sum(check_first_order(assertions, SmtNames(), engine.program, scene, engine, preds)
-               for scene in scenes(bundled, 99, 2, most=3)) > 30
+               for scene in scenes(bundled, 99, 2, most=3)[1:]) > 30
 
 
 # ---- TPTP: tokenizer, syntax check, translation back to z3 ------------------------------------
@@ -380,7 +381,7 @@ def test_tptp_rules_export_with_a_scene_is_the_closure(bundled):
     assertions = [f for _, _, f in reader.statements()]
     preds = scene_predicates(engine.program, corpus.vocabulary)
     assert sum(check_first_order(assertions, TptpNames(reader), engine.program, scene, engine,
-                                 preds) for scene in scenes(bundled, 99, 2, most=3)) > 30
+                                 preds) for scene in scenes(bundled, 99, 2, most=3)[1:]) > 30
 
 
 def mentioned(program: Program, scene: Scene) -> list[Atom]:

@@ -43,7 +43,10 @@ def test_all_runs_the_nine_scenarios_built_so_far() -> None:
         assert scenario.victim in {a.name for a in controlled}
 
 
-@pytest.mark.parametrize("name", NEW)
+# the two scenarios whose hazard appears later in the run (2.5 s and 1.5 s) run with the slow ones
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.slow)
+                                  if n in ("unprotected_left", "junction_b") else n
+                                  for n in NEW])
 def test_the_hazard_is_hidden_from_the_victim_and_seen_by_another(name: str) -> None:
     scenario = SCENARIOS[name]
     obs = _last_round(scenario, HIDDEN_AT[name])
