@@ -29,18 +29,20 @@ SCEPTICAL = sceptical_prior()
 
 
 def configs(calibrated: Prior) -> list[tuple[str, str, Options]]:
+    """Every strategy and option measured; `Options()` is the default (per-duty hypotheses)."""
+    subject = "subject"
     return [("full", "full", Options()), ("none", "none", Options()),
             ("uniform", "uniform", Options()), ("premise", "premise", Options()),
             ("semantic shortfall symmetric", "semantic", Options("shortfall")),
+            ("semantic shortfall symmetric, per subject", "semantic",
+             Options("shortfall", granularity=subject)),
             ("semantic shortfall calibrated", "semantic", Options("shortfall",
                                                                   prior=calibrated)),
-            ("semantic shortfall symmetric, per duty", "semantic",
-             Options("shortfall", granularity="duty")),
-            ("semantic shortfall calibrated, per duty", "semantic",
-             Options("shortfall", prior=calibrated, granularity="duty")),
-            ("semantic shortfall sceptical, per duty", "semantic",
-             Options("shortfall", prior=SCEPTICAL, granularity="duty")),
+            ("semantic shortfall calibrated, per subject", "semantic",
+             Options("shortfall", prior=calibrated, granularity=subject)),
             ("semantic shortfall sceptical", "semantic", Options("shortfall", prior=SCEPTICAL)),
+            ("semantic shortfall sceptical, per subject", "semantic",
+             Options("shortfall", prior=SCEPTICAL, granularity=subject)),
             ("semantic shortfall symmetric, no bundles", "semantic",
              Options("shortfall", bundles=False)),
             ("semantic distortion symmetric", "semantic", Options("distortion")),
