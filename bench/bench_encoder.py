@@ -1,11 +1,13 @@
 """Speed of the semantic encoder and of the round, against the cheapest baselines in one run.
 
-    python bench/bench_encoder.py [--quick] [--skip-uplink] [--out FILE]
+    python bench/bench_encoder.py [--quick] [--skip-uplink] [--vehicles V...] [--out FILE]
 
 Measured, each as a median over seeds (fresh model-count caches, so every number is a cold
 selection):
 - uplink selection of k = 25 atoms from about N candidates (N = 50, 100, 200) against the whole
-  corpus, semantic (shortfall) and the `premise` baseline, and their ratio;
+  corpus, semantic (shortfall) and the `premise` baseline, and their ratio; each semantic
+  uplink again on the caches the first left (warm: a replay's case, whose caches live across
+  its rounds);
 - downlink selection for one vehicle;
 - a whole round with V vehicles;
 - uplink selection on a 20-entity scene against generated rule sets of 10, 50 and 152 rules;
@@ -70,7 +72,7 @@ def _round(ctx: Context, seed: int, vehicles: int, entities: int, facts: int) ->
 def uplink_rows(ctx: Context, sizes: list[int], seeds: int) -> list[str]:
     rows = []
     for n in sizes:
-        sem, pre, got = [], [], []
+        sem, pre, got, warm = [], [], [], []
         for seed in range(seeds):
             rnd = _round(ctx, seed, 1, max(6, n // 10), (3 * n) // 5)  # sort facts make the rest
             know = sorted({as_lit(f) for f in rnd.view(rnd.vehicles[0])}, key=sort_key)
@@ -81,9 +83,13 @@ def uplink_rows(ctx: Context, sizes: list[int], seeds: int) -> list[str]:
             select_uplink(c, know, "semantic", K, "b", code, OPTIONS)
             sem.append(time.perf_counter() - t)
             t = time.perf_counter()
+            select_uplink(c, know, "semantic", K, "b", code, OPTIONS)
+            warm.append(time.perf_counter() - t)
+            t = time.perf_counter()
             select_uplink(c, know, "premise", K, "b", code, OPTIONS)
             pre.append(time.perf_counter() - t)
-        rows.append(f"| uplink, {int(_median(got))} candidates | {1000 * _median(sem):.0f} ms | "
+        rows.append(f"| uplink, {int(_median(got))} candidates | {1000 * _median(sem):.0f} ms "
+                    f"(warm caches: {1000 * _median(warm):.0f} ms) | "
                     f"{1000 * _median(pre):.3f} ms | {_median(sem) / _median(pre):.0f}x | 5 ms |")
         print(rows[-1], flush=True)
     return rows
@@ -171,6 +177,9 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="small sizes only")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--skip-uplink", action="store_true", help="leave out the uplink curve")
+    ap.add_argument("--vehicles", type=int, nargs="*", default=None, metavar="V",
+                    help="rounds of V vehicles to time (default 2 5; the target is for 100)")
+
     args = ap.parse_args()
     corpus, _ = load_corpus()
     ctx = make_context(corpus)
@@ -182,7 +191,8 @@ def main() -> None:
         out += uplink_rows(ctx, sizes, seeds)
     bundled = [load_round(p, ctx.vocab)[0] for p in sorted(ROUNDS.glob("*.json"))]
     out.append(downlink_row(ctx, [r for r in bundled if r is not None]))
-    out += round_rows(ctx, [2] if args.quick else [2, 5], seeds)
+    vehicles = args.vehicles if args.vehicles is not None else [2] if args.quick else [2, 5]
+    out += round_rows(ctx, vehicles, 1 if any(v >= 50 for v in vehicles) else seeds)
     out += rules_rows([10, 50] if args.quick else [10, 50, 152], seeds)
     out += ["", "| rule | grouped model | enumeration oracle | ratio |", "|---|---|---|---|"]
     out += oracle_rows(ctx)
