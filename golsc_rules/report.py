@@ -459,8 +459,8 @@ STYLE = ("body{font-family:sans-serif;margin:2em;max-width:80em}"
          "table{border-collapse:collapse}td,th{border:1px solid #999;padding:.2em .5em}"
          "td{text-align:right}td:nth-child(-n+2){text-align:left}img{max-width:100%}"
          "section{border-top:1px solid #ccc;margin-top:1em}code{font-size:90%}")
-NO_ANIMATION = ("no animation: `golsc-rules replay` does not write one yet (`--gif` is not "
-                "built); a file {file} would be shown here")
+NO_ANIMATION = ("no animation: `golsc-rules replay ... --out ROOT --gif ROOT` writes one; a "
+                "file {file} would be shown here")
 
 
 def _e(text: object) -> str:

@@ -3,6 +3,7 @@ record per run and the run's recorded rounds, in the corpus/rounds format."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from collections.abc import Callable, Sequence
@@ -25,6 +26,11 @@ BUDGET_FREE = ("full", "none")  # strategies whose messages do not depend on k: 
 class Fmt(str, Enum):
     text = "text"
     json = "json"
+
+
+class Executor(str, Enum):
+    local = "local"
+    dask = "dask"
 
 
 @dataclass(frozen=True)
@@ -112,38 +118,72 @@ def record_text(record: dict) -> str:
     return json.dumps(record, indent=2, ensure_ascii=False) + "\n"
 
 
+@dataclass(frozen=True)
+class Sweep:
+    """How the runs are carried out: where, how many at a time, and the animations' target."""
+
+    jobs: int = 1
+    executor: str = "local"
+    address: str | None = None
+    gif: Path | None = None
+
+
 def replay_command(scenarios: Sequence[str], strategies: Sequence[str], budgets: Sequence[int],
                    seeds: int, out: Path | None = None, duration: float | None = None,
-                   on_run: Callable[[Job], None] | None = None) -> list[dict]:
-    """Run every job, write each record (and its rounds) under `out`, return the records in
-    job order. `duration` [s] cuts each scenario short; `on_run` is called after each run."""
-    import dataclasses
+                   on_run: Callable[[Job], None] | None = None, sweep: Sweep = Sweep()
+                   ) -> list[dict]:
+    """Run every job, write each record (and its rounds) under `out` and its animation under
+    `sweep.gif`, return the records in job order. `duration` [s] cuts each scenario short;
+    the runs go to `sweep.jobs` processes of `sweep.executor` (sim.parallel); `on_run` is
+    called for each job as its run finishes. Records are written in job order, the same
+    bytes for any number of jobs."""
+    from golsc_rules.sim.parallel import RunSpec, run_all
 
-    from golsc_rules.sim.replay import replay as run_one
-    from golsc_rules.sim.scenarios import SCENARIOS
+    todo = plan(scenarios, strategies, budgets, seeds)
+    runs: dict[tuple[str, str, int, int], int] = {}  # a run's key -> its index in specs
+    specs: list[RunSpec] = []
+    served: list[int] = []  # per job, the index of the run that gives its record
+    for job in todo:
+        key = (job.scenario, job.strategy, -1 if job.strategy in BUDGET_FREE else job.budget,
+               job.seed)  # full and none: one run per seed, its messages do not depend on k
+        if key not in runs:
+            runs[key] = len(specs)
+            specs.append(RunSpec(job.scenario, job.strategy, job.budget, job.seed, duration,
+                                 keep_rounds=out is not None, gif=sweep.gif is not None))
+        served.append(runs[key])
+    users: dict[int, list[Job]] = {}
+    for job, i in zip(todo, served):
+        users.setdefault(i, []).append(job)
 
+    def done(i: int, _output: object) -> None:
+        for job in users[i]:
+            if on_run is not None:
+                on_run(job)
+
+    outputs = run_all(specs, sweep.jobs, sweep.executor, sweep.address, on_done=done)
     records = []
-    done: dict[tuple[str, str, int], Any] = {}
-    for job in plan(scenarios, strategies, budgets, seeds):
-        scenario: Scenario = SCENARIOS[job.scenario]
-        if duration is not None:
-            scenario = dataclasses.replace(scenario, duration=duration)
-        key = (job.scenario, job.strategy, job.seed)
-        if job.strategy in BUDGET_FREE and key in done:
-            result, rounds = done[key]  # the same run: its messages do not depend on k
-        else:
-            result, rounds = run_one(scenario, job.strategy, job.budget, job.seed,
-                                     keep_rounds=out is not None)
-            if job.strategy in BUDGET_FREE:
-                done[key] = (result, rounds)
-        result = dataclasses.replace(result, budget=job.budget)
-        record = result.record()
+    for job, i in zip(todo, served):
+        output = outputs[i]
+        record = dataclasses.replace(output.result, budget=job.budget).record()
         if out is not None:
-            write_run(out, job, record, [o.data for o in rounds])
+            write_run(out, job, record, output.rounds)
+        if sweep.gif is not None and output.gif is not None:
+            write_gif(gif_path(sweep.gif, job, len(todo)), output.gif)
         records.append(record)
-        if on_run is not None:
-            on_run(job)
     return records
+
+
+def gif_path(gif: Path, job: Job, runs: int) -> Path:
+    """Where a run's animation goes: `gif` itself when it names a .gif file (one run), else
+    `gif/STEM.gif`."""
+    if gif.suffix.lower() == ".gif" and runs == 1:
+        return gif
+    return gif / f"{job.stem}.gif"
+
+
+def write_gif(path: Path, data: bytes) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(data)
 
 
 def write_run(out: Path, job: Job, record: dict, rounds: Sequence[str]) -> None:
@@ -203,6 +243,19 @@ def replay(scenario: Annotated[Optional[list[str]], typer.Argument(
            duration: Annotated[Optional[float], typer.Option(
                "--duration", min=0.5, help="Cut every scenario after this many seconds "
                "(default: each scenario's own).", show_default=False)] = None,
+           jobs: Annotated[int, typer.Option("--jobs", "-j", min=1, help="Runs at a time, "
+                                             "each in a process of its own.")] = 1,
+           executor: Annotated[Executor, typer.Option(
+               "--executor", help="local: a process pool here; dask: Dask distributed (a "
+               "LocalCluster of --jobs workers, or the scheduler at --address).")]
+           = Executor.local,
+           address: Annotated[Optional[str], typer.Option(
+               "--address", help="With --executor dask: the scheduler, e.g. "
+               "tcp://10.0.0.5:8786.", show_default=False)] = None,
+           gif: Annotated[Optional[Path], typer.Option(
+               "--gif", help="An animation of each run: FILE.gif for a single run, else a "
+               "folder of STEM.gif (the --out folder itself: into DIR/animations/, where "
+               "report looks).", show_default=False)] = None,
            output_format: Annotated[Fmt, typer.Option("--format", help="Output format.")]
            = Fmt.text) -> None:
     """Run scenarios in highway-env: each vehicle perceives, shares through the roadside unit
@@ -219,7 +272,19 @@ def replay(scenario: Annotated[Optional[list[str]], typer.Argument(
         usage_error(str(exc), exc.help)
     if out is not None and out.exists() and not out.is_dir():
         usage_error(f"--out {out} is a file", "give a folder (it is created if missing)")
-    records = _run_with_progress(names, strategies, budgets, seeds, out, duration)
+    try:
+        gif = gif_target(gif, out, len(plan(names, strategies, budgets, seeds)))
+        check_executor(executor.value, address)
+    except UsageError as exc:
+        usage_error(str(exc), exc.help)
+    sweep = Sweep(jobs, executor.value, address, gif)
+    try:
+        records = _run_with_progress(names, strategies, budgets, seeds, out, duration, sweep)
+    except OSError as exc:  # a Dask scheduler that does not answer
+        if sweep.executor != "dask":
+            raise
+        usage_error(f"cannot reach the Dask scheduler at {address}: {exc}",
+                    "start one (dask scheduler) or leave out --address for a local cluster")
     if output_format is Fmt.json:
         typer.echo(json.dumps(records, indent=2, ensure_ascii=False))
         return
@@ -228,13 +293,47 @@ def replay(scenario: Annotated[Optional[list[str]], typer.Argument(
     if out is not None:
         typer.echo(f"wrote {plural(len(records), 'record')} to "
                    f"{out / 'records'} and their rounds to {out / 'rounds'}")
+    if gif is not None:
+        where = gif if gif.suffix.lower() == ".gif" and len(records) == 1 else gif / "STEM.gif"
+        typer.echo(f"wrote {plural(len(records), 'animation')} to {where}")
+
+
+def gif_target(gif: Path | None, out: Path | None, runs: int) -> Path | None:
+    """The --gif target, checked: a .gif file takes one run; the --out folder itself means
+    its animations/ subfolder (where `report` looks for them)."""
+    if gif is None:
+        return None
+    if gif.suffix.lower() == ".gif":
+        if runs != 1:
+            raise UsageError(f"--gif {gif} names one file but there are {runs} runs",
+                             "give a folder instead: each run's animation is FOLDER/STEM.gif")
+        return gif
+    if gif.exists() and not gif.is_dir():
+        raise UsageError(f"--gif {gif} is a file", "give a folder, or a FILE.gif for one run")
+    if out is not None and gif.resolve() == out.resolve():
+        return out / "animations"
+    return gif
+
+
+def check_executor(executor: str, address: str | None) -> None:
+    """--address goes with --executor dask, which needs Dask distributed installed."""
+    import importlib.util
+
+    if address is not None and executor != "dask":
+        raise UsageError("--address is only for --executor dask",
+                         "add --executor dask, or leave out --address")
+    if executor == "dask" and importlib.util.find_spec("distributed") is None:
+        raise UsageError("--executor dask needs Dask distributed, which is not installed",
+                         "install the sim extra: pip install '.[sim]'")
 
 
 def _run_with_progress(names: Sequence[str], strategies: Sequence[str], budgets: Sequence[int],
-                       seeds: int, out: Path | None, duration: float | None) -> list[dict]:
-    """The runs, with a progress bar on standard error when it is a terminal."""
+                       seeds: int, out: Path | None, duration: float | None,
+                       sweep: Sweep = Sweep()) -> list[dict]:
+    """The runs, with a progress bar on standard error when it is a terminal (it counts the
+    runs as they finish, in whatever order)."""
     if not sys.stderr.isatty():
-        return replay_command(names, strategies, budgets, seeds, out, duration)
+        return replay_command(names, strategies, budgets, seeds, out, duration, sweep=sweep)
     from rich.console import Console
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, \
         TimeRemainingColumn
@@ -247,4 +346,5 @@ def _run_with_progress(names: Sequence[str], strategies: Sequence[str], budgets:
         def step(job: Job) -> None:
             bar.update(task, advance=1, description=job.stem)
 
-        return replay_command(names, strategies, budgets, seeds, out, duration, on_run=step)
+        return replay_command(names, strategies, budgets, seeds, out, duration, on_run=step,
+                              sweep=sweep)

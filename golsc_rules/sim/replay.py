@@ -6,7 +6,7 @@ and each vehicle drives by the duties it holds; the run's metrics are a frozen r
 from __future__ import annotations
 
 import json
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 
@@ -212,15 +212,18 @@ def drive(env: SceneEnv, scenario: Scenario, report: RoundReport, policy: Policy
 
 
 def replay(scenario: Scenario, strategy: str, budget: int | None = 25, seed: int = 0,
-           policy: Policy | None = None, keep_rounds: bool = False
+           policy: Policy | None = None, keep_rounds: bool = False,
+           frames: Callable[[SceneEnv], None] | None = None
            ) -> tuple[RunResult, tuple[Observation, ...]]:
-    """Run one scenario under a strategy and budget; the same arguments give the same result."""
+    """Run one scenario under a strategy and budget; the same arguments give the same result.
+    `frames`, when given, is called with the env (made to render) at the start of every round
+    and once at the end (`render.Film` makes an animation of it)."""
     if strategy not in STRATEGIES:
         raise ValueError(f"unknown strategy {strategy!r}; the strategies are "
                          f"{', '.join(STRATEGIES)}")
     corpus, ctx = default_context()
     policy = policy or RulePolicy()
-    env = make_env(scenario, seed)
+    env = make_env(scenario, seed, render=frames is not None)
     road = env.road
     if scenario.hazard:
         road.watch = [(env.actors[scenario.victim], env.actors[scenario.hazard])]
@@ -233,6 +236,8 @@ def replay(scenario: Scenario, strategy: str, budget: int | None = 25, seed: int
     kept: list[Observation] = []
     steps = int(round(scenario.duration / ROUND_S))
     for i in range(steps):
+        if frames is not None:
+            frames(env)
         obs = observe(env, scenario, corpus)
         if keep_rounds:
             kept.append(obs)
@@ -247,6 +252,9 @@ def replay(scenario: Scenario, strategy: str, budget: int | None = 25, seed: int
         env.step(None)
         if all(_finished(env.actors[n]) for n in controlled):  # type: ignore[arg-type]
             break
+    if frames is not None:
+        frames(env)
+        env.close()
     rounds = len(reports)
     hits = collisions(env, scenario, road.contacts)
     vehicles = tuple(_vehicle_run(env, n, hits, reports, outside[n] / max(rounds, 1),
