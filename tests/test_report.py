@@ -158,7 +158,7 @@ def test_html_page_references_exist(made: Path) -> None:
     assert {p.file for p in R.PLOTS} | {"results.md", "results.csv",
                                         "animations/alpha__uniform__k5__s0.gif",
                                         "records/beta__none__k25__s0.json"} <= set(parser.refs)
-    assert page.count("no animation: `golsc-rules replay` does not write one yet") == 3
+    assert page.count("no animation: `golsc-rules replay ... --out ROOT --gif ROOT` writes one") == 3
     assert '<table id="results">' in page and "<td>70.0 ± 28.3</td>" in page
     # the failure analysis: the missing duty and the dropped atom; none in the old record
     assert "<code>MustYield(v1, v2)</code> needed the dropped atoms: <code>OnRightOf(v2, v1) " \
