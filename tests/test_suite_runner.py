@@ -98,7 +98,7 @@ def test_every_rule_of_files_10_to_13_has_a_positive_and_a_negative_case(bundled
     assert diags == []
     own = [r.id for r in bundled.rules
            if r.span is not None and Path(r.span.path).stem in OWN_FILES]
-    assert len(own) == 98
+    assert len(own) == 107
     for rid in own:
         pos = [c for c in cases if c.id == f"{rid}-pos"]
         assert pos and any(g.expected and rid in g.by for g in pos[0].goals), rid
