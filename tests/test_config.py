@@ -207,11 +207,12 @@ def test_extend_rules_adds_to_the_configured_corpus_and_finds_the_conflict(proje
     new.write_text(GO, encoding="utf-8")
     r = cli("prove", "--extend-rules", new, "--check", "conflicts")
     assert r.code == 1, r.output
-    assert "Z502 rules TS-002 and TS-900 conflict" in r.stdout, r.output
+    assert "Z502 error: rules TS-002 and TS-900 conflict" in r.stdout, r.output
     assert r.stdout.splitlines()[-1] == "5 rules: failed"
     # --rules alone checks the new rule on its own: a pass that means nothing, and a warning
     alone = cli("prove", "--rules", new, "--vocab", "corpus/vocab", "--check", "conflicts")
-    assert alone.code == 0 and alone.stdout.splitlines()[-1] == "1 rules: passed", alone.output
+    assert alone.code == 0, alone.output
+    assert alone.stdout.splitlines()[-1] == "1 rules: passed up to 2 entities", alone.output
     assert "warning: checking 1 rule on its own, not against the bundled corpus" in alone.stderr
     assert "--extend-rules FILE" in alone.stderr
 

@@ -3,10 +3,13 @@ equivalence) with SZS verdicts, or, with `--facts SCENE GOAL`, one goal in one s
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import importlib.util
 import json
 import math
+import sys
+from collections.abc import Callable, Iterator
 from enum import Enum
 from pathlib import Path
 from typing import Annotated
@@ -17,15 +20,18 @@ from golsc_rules.cli.common import (
     EXIT_CLEAN,
     EXIT_FINDINGS,
     EXIT_USAGE,
+    SESSION,
     ExtendRulesOpt,
     ExtendVocabOpt,
     RulesOpt,
     VocabOpt,
     load_corpus_or_exit,
     session_config,
+    source_lookup,
     usage_error,
 )
 
+_BOUNDED = frozenset({"conflicts", "redundancy", "vacuity"})  # the ground encoding's checks
 CHECK_NAMES = ("consistency", "conflicts", "redundancy", "vacuity", "equivalence")
 # R406 (the two forms' IRs differ) is what the equivalence check decides semantically.
 _TOLERATED = frozenset({"R406"})
@@ -84,16 +90,34 @@ def prove(goal: Annotated[str | None, typer.Argument(
         raise typer.Exit(_goal(corpus, facts, goal, output_format.value, timeout))
     if goal is not None:
         usage_error(f"unexpected argument {goal!r}: a goal needs --facts SCENE.json")
+    from golsc_rules.logic.cache import open_cache
     from golsc_rules.logic.checks import run_checks
     from golsc_rules.logic.context import Options
 
     options = Options(timeout=timeout, bound=bound, rlimit=rlimit or 0)
-    report = run_checks(corpus, _checks(check), options)
+    cache = open_cache(corpus.vocabulary, bound, timeout, rlimit or 0)
+    with _progress() as progress:
+        report = run_checks(corpus, _checks(check), options, cache, progress)
+    if cache is not None and SESSION.get("verbose"):
+        typer.echo(f"verdict cache: {cache.stats.hits} reused, {cache.stats.decided} decided "
+                   f"({cache.path})", err=True)
     if output_format is ProveFormat.json:
         typer.echo(json.dumps(report.to_json(), indent=2))
     else:
-        _text(report)
+        _text(report, source_lookup(corpus))
     raise typer.Exit(EXIT_CLEAN if report.passed else EXIT_FINDINGS)
+
+
+@contextlib.contextmanager
+def _progress() -> Iterator[Callable[[str], None] | None]:
+    """A rich spinner on standard error saying what is being decided, on a terminal only."""
+    if not sys.stderr.isatty():
+        yield None
+        return
+    from rich.console import Console
+
+    with Console(stderr=True).status("prove: loading the encodings") as status:
+        yield lambda message: status.update(f"prove: {message}")
 
 
 def _checks(given: list[str] | None) -> tuple[str, ...]:
@@ -120,11 +144,17 @@ def _goal(corpus, facts: Path, goal: str | None, output_format: str,  # type: ig
     return int(run_goal(corpus, facts, goal, output_format, timeout))
 
 
-def _text(report) -> None:  # type: ignore[no-untyped-def]
+def _text(report, lookup) -> None:  # type: ignore[no-untyped-def]
+    from golsc_rules.errors import Diagnostic, Severity
+    from golsc_rules.lint.registry import all_rules
+    from golsc_rules.lint.render import render_text
+
+    severity = {code: r.severity for code, r in all_rules().items()}
     for result in report.results:
         for f in (*result.findings, *result.unknown):
-            where = next((str(s) for s in f.spans if s is not None), "")
-            typer.echo(f"{where + ': ' if where else ''}{f.code} {f.message}")
+            span = next((s for s in f.spans if s is not None), None)
+            diag = Diagnostic(f.code, severity.get(f.code, Severity.ERROR), f.message, span)
+            typer.echo(render_text([diag], lookup))  # as `lint --deep` shows it
             typer.echo(f"  verdict: {f.verdict.describe()}")
             if f.witness is not None:
                 typer.echo(f"  witness: {json.dumps(f.witness.to_json())}")
@@ -140,4 +170,8 @@ def _text(report) -> None:  # type: ignore[no-untyped-def]
             typer.echo(f"  resolved by priority: {r}")
     word = "passed" if report.passed else ("unknown" if not any(r.findings for r in
                                                                 report.results) else "failed")
+    bounded = [r for r in report.results if r.check in _BOUNDED]
+    if report.passed and bounded:  # a bounded pass is no proof about bigger scenes
+        k = bounded[0].encoding.split()[2]
+        word += f" up to {k} entit{'y' if k == '1' else 'ies'}"
     typer.echo(f"{report.rules} rules: {word}")

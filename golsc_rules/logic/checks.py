@@ -6,7 +6,10 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import hashlib
 import time
+from collections.abc import Callable, Iterable
+from pathlib import Path
 
 import z3
 
@@ -15,6 +18,7 @@ from golsc_rules.ir.build import build_rule_logic
 from golsc_rules.ir.corpus import Corpus
 from golsc_rules.ir.program import Clause, Kind, lower
 from golsc_rules.ir.rules import Rule
+from golsc_rules.logic.cache import VerdictCache
 from golsc_rules.logic.classical import Classical
 from golsc_rules.logic.conflicts import conflicts
 from golsc_rules.logic.context import Context, Options
@@ -30,6 +34,36 @@ UNBOUNDED = "uninterpreted sort, MBQI (unbounded)"
 
 # ---- consistency --------------------------------------------------------------------------------
 def consistency(ctx: Context) -> CheckResult:
+    """The whole corpus's consistency, from the verdict cache when no rule changed."""
+    start = time.perf_counter()
+    key = ctx.cones.key("consistency", [r.id for r in ctx.rules])
+    hit = ctx.cache.get(key) if ctx.cache is not None else None
+    if hit is None:
+        ctx.say("consistency: deciding the whole corpus")
+        result = _consistency(ctx)
+        if ctx.cache is not None:
+            ctx.cache.stats.count("consistency", ["the whole corpus"])
+            ctx.cache.put(key, _strip_result(result), not result.unknown)
+        return result
+    return dataclasses.replace(hit, findings=_relocate(ctx, hit.findings),
+                               unknown=_relocate(ctx, hit.unknown),
+                               seconds=time.perf_counter() - start)
+
+
+def _strip_result(result: CheckResult) -> CheckResult:
+    return dataclasses.replace(result, findings=tuple(dataclasses.replace(f, spans=())
+                                                      for f in result.findings),
+                               unknown=tuple(dataclasses.replace(f, spans=())
+                                             for f in result.unknown))
+
+
+def _relocate(ctx: Context, found: Iterable[object]) -> tuple[Finding, ...]:
+    """Findings (from the cache, without spans) with the spans of their rules as they are now."""
+    return tuple(dataclasses.replace(f, spans=ctx.spans(f.rules)) for f in found
+                 if isinstance(f, Finding))
+
+
+def _consistency(ctx: Context) -> CheckResult:
     """Rules read classically + scene axioms + conclusion constraints, over one entity of each
     inhabited sort: satisfiable, or a minimal unsat core of rules and constraints."""
     start = time.perf_counter()
@@ -66,37 +100,102 @@ def consistency(ctx: Context) -> CheckResult:
 def redundancy(ctx: Context) -> CheckResult:
     """Is every conclusion a rule draws, in every scene of up to k entities, also drawn by
     another rule? Then removing the rule changes no closure (the completion of the program
-    without it has the same unique model)."""
+    without it has the same unique model). With a verdict cache, only the rules whose group
+    (the rules sharing a conclusion with it) has a changed cone are decided."""
     start = time.perf_counter()
+    ids = [r.id for r in ctx.rules]
+    keys = {r: ctx.cones.key("redundancy", ctx.cones.group(r), r) for r in ids}
+    outcome = _cached(ctx, keys)
+    todo = [r for r in ids if r not in outcome]
+    if todo:
+        ctx.say(f"redundancy: deciding {len(todo)} of {len(ids)} rules")
+        sub = _sub(ctx, [g for r in todo for g in ctx.cones.group(r)])
+        decided = _redundancy(sub, todo)
+        _store(ctx, "redundancy", keys, decided)
+        outcome.update(decided)
+    ctx.fired.update(r for r in ids if outcome[r][0] == "met")  # a rule that matters fires
+    found = [outcome[r] for r in sorted(outcome)]
+    findings = [_relocate(ctx, (o[1],))[0] for o in found if o[0] == "finding"]
+    unknowns = [_relocate(ctx, (o[1],))[0] for o in found if o[0] == "unknown"]
+    notes = tuple(str(o[1]) for o in found if o[0] == "note")
+    return CheckResult("redundancy", len(ctx.rules), tuple(findings), tuple(unknowns),
+                       time.perf_counter() - start, _ground_encoding(ctx), notes)
+
+
+Outcome = tuple[str, object]
+
+
+def _cached(ctx: Context, keys: dict[str, str]) -> dict[str, Outcome]:
+    if ctx.cache is None:
+        return {}
+    return {r: hit for r, k in keys.items() if (hit := ctx.cache.get(k)) is not None}
+
+
+def _sub(ctx: Context, rule_ids: list[str]) -> Context:
+    """The context to decide about these rules in: the whole one when its grounding is built
+    already or the cones cover the corpus, else one restricted to their cones."""
+    cone = ctx.cones.of(rule_ids)
+    if "ground" in ctx.__dict__ or len(cone) == len(ctx.rules):
+        return ctx
+    return ctx.restricted(cone)
+
+
+def _store(ctx: Context, check: str, keys: dict[str, str], decided: dict[str, Outcome]) -> None:
+    if ctx.cache is None:
+        return
+    ctx.cache.stats.count(check, sorted(decided))
+    for r, value in decided.items():
+        ctx.cache.put(keys[r], value, value[0] != "unknown")
+
+
+def _redundancy(ctx: Context, todo: list[str]) -> dict[str, Outcome]:
+    """The outcome of each rule of `todo`: met (it matters), skip (it never fires: vacuity's
+    finding), note (a restatement), finding or unknown (findings without spans)."""
     g = ctx.ground
     sharing = _shares_heads(g)
-    goals = {r.id: _matters(g, r.id) if r.id in sharing else _fires_at_all(g, r.id)
-             for r in ctx.rules}
+    goals = {r: _matters(g, r) if r in sharing else _fires_at_all(g, r) for r in todo}
     met, never, unknown = cover(g.solver, goals)
-    ctx.fired.update(met)  # a rule that matters fires
-    findings, notes = [], []
+    out: dict[str, Outcome] = {r: ("met", None) for r in met}
     for rid, ans in sorted(never.items()):
         if check(g.solver, [assume(g.solver, _fires_at_all(g, rid))]).result != "sat":
-            continue  # a rule that never fires is reported by the vacuity check
+            out[rid] = ("skip", None)  # a rule that never fires is reported by the vacuity check
+            continue
         by, extra = _entailed_by(g, rid)
         general = restates(ctx, rid, by)
         if general:
-            notes.append(f"{rid} restates {_list(general)} in a narrower case of another "
-                         "handbook section (kept for its citation; not a finding)")
+            out[rid] = ("note", f"{rid} restates {_list(general)} in a narrower case of another "
+                        "handbook section (kept for its citation; not a finding)")
             continue
+        by, more = _chain(ctx, rid, by)
         verdict = ans.validity(ctx.options.bound)
-        verdict = dataclasses.replace(verdict, seconds=verdict.seconds + extra)
+        verdict = dataclasses.replace(verdict, seconds=verdict.seconds + extra + more)
         verb = "concludes" if len(by) == 1 else "conclude"
-        findings.append(Finding(
+        out[rid] = ("finding", Finding(
             "redundancy", CODES["redundancy"],
             f"rule {rid} is redundant: {_list(by) or 'the other rules'} already {verb} "
             f"everything it concludes, in every scene of up to {ctx.options.bound} entities",
-            verdict, (rid, *by), ctx.spans((rid, *by)), detail=(("entailed_by", list(by)),),
+            verdict, (rid, *by), (), detail=(("entailed_by", list(by)),),
             help="remove the rule, or make it say something the others do not"))
-    unknowns = [timeout_finding("redundancy", f"rule {rid}", ans.validity(ctx.options.bound),
-                                (rid,), ctx.spans((rid,))) for rid, ans in sorted(unknown.items())]
-    return CheckResult("redundancy", len(ctx.rules), tuple(findings), tuple(unknowns),
-                       time.perf_counter() - start, _ground_encoding(ctx), tuple(notes))
+    for rid, ans in unknown.items():
+        out[rid] = ("unknown", timeout_finding("redundancy", f"rule {rid}",
+                                               ans.validity(ctx.options.bound), (rid,), ()))
+    return out
+
+
+def _chain(ctx: Context, rule_id: str, by: tuple[str, ...]) -> tuple[tuple[str, ...], float]:
+    """`by` and every other rule the covering needs: the rules the covering rules rely on
+    (outside the rule's own cone), each kept when the rule matters again without it
+    (deletion-based, one grounding per candidate; findings are rare)."""
+    start = time.perf_counter()
+    cones = ctx.cones
+    base = set(cones.cone(rule_id)) | set(by)
+    keep = sorted(cones.of(by) - base)
+    for x in list(keep):
+        trial = base | (set(keep) - {x})
+        g = ctx.restricted(trial).ground
+        if check(g.solver, [assume(g.solver, _matters(g, rule_id))]).result == "unsat":
+            keep.remove(x)
+    return tuple(sorted(set(by) | set(keep))), time.perf_counter() - start
 
 
 def restates(ctx: Context, rule_id: str, by: tuple[str, ...]) -> tuple[str, ...]:
@@ -199,26 +298,45 @@ def vacuity(ctx: Context) -> CheckResult:
     """A rule that fires in no scene of up to k entities (with the closure's reading: derived
     premises need a rule that derives them, and the exception must not hold). For a rule whose
     premises are all observable and that has no exception, k entities are enough for every
-    scene: its verdict is unbounded."""
+    scene: its verdict is unbounded. With a verdict cache, only the rules whose cone changed
+    (and that redundancy did not already see firing) are decided."""
     start = time.perf_counter()
+    ids = [r.id for r in ctx.rules if r.id not in ctx.fired]
+    keys = {r: ctx.cones.key("vacuity", [r], r) for r in ids}
+    outcome = _cached(ctx, keys)
+    todo = [r for r in ids if r not in outcome]
+    if todo:
+        ctx.say(f"vacuity: deciding {len(todo)} of {len(ctx.rules)} rules")
+        sub = _sub(ctx, todo)
+        decided = _vacuity(sub, todo)
+        _store(ctx, "vacuity", keys, decided)
+        outcome.update(decided)
+    ctx.fired.update(r for r, o in outcome.items() if o[0] == "met")
+    found = [outcome[r] for r in sorted(outcome)]
+    findings = [_relocate(ctx, (o[1],))[0] for o in found if o[0] == "finding"]
+    unknowns = [_relocate(ctx, (o[1],))[0] for o in found if o[0] == "unknown"]
+    return CheckResult("vacuity", len(ctx.rules), tuple(findings), tuple(unknowns),
+                       time.perf_counter() - start, _ground_encoding(ctx))
+
+
+def _vacuity(ctx: Context, todo: list[str]) -> dict[str, Outcome]:
     g = ctx.ground
-    fires = {r.id: _fires_at_all(g, r.id) for r in ctx.rules if r.id not in ctx.fired}
-    met, never, unknown = cover(g.solver, fires)
-    ctx.fired.update(met)
-    findings = []
+    met, never, unknown = cover(g.solver, {r: _fires_at_all(g, r) for r in todo})
+    out: dict[str, Outcome] = {r: ("met", None) for r in met}
     for rid, ans in sorted(never.items()):
         held = check(g.solver, [assume(g.solver, any_of(g.premises.get(rid, [])))])
         why = ("its premises never hold together in a valid scene" if held.result == "unsat"
                else "its exception holds whenever its premises do")
         bound = None if _exact(ctx, rid) else ctx.options.bound
-        findings.append(Finding("vacuity", CODES["vacuity"], f"rule {rid} is vacuous: {why}",
-                                ans.satisfiability(bound), (rid,), ctx.spans((rid,)),
-                                help="drop the condition that clashes with the others, or fix "
-                                     "the exception or the rules its premises rely on"))
-    unknowns = [timeout_finding("vacuity", f"rule {rid}", ans.satisfiability(ctx.options.bound),
-                                (rid,), ctx.spans((rid,))) for rid, ans in sorted(unknown.items())]
-    return CheckResult("vacuity", len(ctx.rules), tuple(findings), tuple(unknowns),
-                       time.perf_counter() - start, _ground_encoding(ctx))
+        out[rid] = ("finding", Finding(
+            "vacuity", CODES["vacuity"], f"rule {rid} is vacuous: {why}",
+            ans.satisfiability(bound), (rid,), (),
+            help="drop the condition that clashes with the others, or fix the exception or "
+                 "the rules its premises rely on"))
+    for rid, ans in unknown.items():
+        out[rid] = ("unknown", timeout_finding("vacuity", f"rule {rid}",
+                                               ans.satisfiability(ctx.options.bound), (rid,), ()))
+    return out
 
 
 def _exact(ctx: Context, rule_id: str) -> bool:
@@ -236,7 +354,9 @@ def equivalence(ctx: Context) -> CheckResult:
     enc = ctx.fol
     s = new_solver(ctx.options.timeout, quantified=True, rlimit=ctx.options.rlimit)
     s.add(enc.axioms())
-    findings, unknown, asked = [], [], 0
+    findings: list[Finding] = []
+    unknown: list[Finding] = []
+    asked = 0
     for a, rf in ctx.corpus.ast_rules:
         rule = ctx.corpus.rule(a.rule_id)
         if rule is None or not a.fol or not a.english or ctx.corpus.english is None:
@@ -247,14 +367,31 @@ def equivalence(ctx: Context) -> CheckResult:
         asked += 1
         if english.logic == rule.logic:
             continue  # the same IR: equivalent without asking the solver
-        found, ans = _compare(ctx, s, enc, rule, english)
-        if found is not None:
-            findings.append(found)
-        elif ans is not None and ans.result == "unknown":
-            unknown.append(timeout_finding("equivalence", f"rule {rule.id}", ans.validity(None),
-                                           (rule.id,), ctx.spans((rule.id,))))
+        key = hashlib.sha256(repr(("equivalence", rule.id, rule.logic, rule.sorts,
+                                   english.logic, english.sorts)).encode()).hexdigest()
+        hit = ctx.cache.get(key) if ctx.cache is not None else None
+        if hit is None:
+            hit = _equivalent(ctx, s, enc, rule, english)
+            if ctx.cache is not None:
+                ctx.cache.stats.count("equivalence", [rule.id])
+                ctx.cache.put(key, hit, hit[0] != "unknown")
+        if hit[0] == "finding":
+            findings.extend(_relocate(ctx, (hit[1],)))
+        elif hit[0] == "unknown":
+            unknown.extend(_relocate(ctx, (hit[1],)))
     return CheckResult("equivalence", asked, tuple(findings), tuple(unknown),
                        time.perf_counter() - start, UNBOUNDED)
+
+
+def _equivalent(ctx: Context, s: z3.Solver, enc: FolEncoding, rule: Rule, english: Rule
+                ) -> Outcome:
+    found, ans = _compare(ctx, s, enc, rule, english)
+    if found is not None:
+        return ("finding", dataclasses.replace(found, spans=()))
+    if ans is not None and ans.result == "unknown":
+        return ("unknown", timeout_finding("equivalence", f"rule {rule.id}", ans.validity(None),
+                                           (rule.id,), ()))
+    return ("same", None)
 
 
 def _english_rule(ctx: Context, rule: Rule, a: object, src: object) -> Rule | None:
@@ -350,12 +487,41 @@ RUNNERS = {"consistency": consistency, "conflicts": conflicts, "redundancy": red
 
 
 def run_checks(corpus: Corpus, checks: tuple[str, ...] = CHECKS,
-               options: Options | None = None) -> Report:
-    """Run the named checks (in the order of CHECKS) on one prepared context."""
+               options: Options | None = None, cache: VerdictCache | None = None,
+               progress: Callable[[str], None] | None = None) -> Report:
+    """Run the named checks (in the order of CHECKS) on one prepared context; with a verdict
+    cache, only what depends on a changed rule is decided, and a finding about a rule new or
+    edited since the cache's latest run is located at that rule first."""
     start = time.perf_counter()
     ctx = Context(corpus, options)
+    ctx.cache, ctx.progress = cache, progress
+    if cache is not None:
+        cache.rules = {r.id: (f"{_file(r.span)}::{r.id}",
+                              hashlib.sha256(ctx.cones.text.get(r.id, "").encode()).hexdigest())
+                       for r in ctx.rules}
     results = tuple(RUNNERS[c](ctx) for c in CHECKS if c in checks)
+    if cache is not None:
+        changed = cache.changed()
+        results = tuple(_changed_first(r, changed) for r in results) if changed else results
+        cache.save()
     return Report(results, time.perf_counter() - start, len(corpus.rules))
+
+
+def _file(span: object) -> str:
+    path = getattr(span, "path", None)
+    return str(Path(path).resolve()) if path else ""
+
+
+def _changed_first(result: CheckResult, changed: set[str]) -> CheckResult:
+    """Each finding's rules (and spans) reordered so that a changed rule comes first."""
+    def move(f: Finding) -> Finding:
+        if len(f.rules) != len(f.spans) or not changed & set(f.rules) or f.rules[0] in changed:
+            return f
+        order = sorted(range(len(f.rules)), key=lambda i: f.rules[i] not in changed)
+        return dataclasses.replace(f, rules=tuple(f.rules[i] for i in order),
+                                   spans=tuple(f.spans[i] for i in order))
+    return dataclasses.replace(result, findings=tuple(map(move, result.findings)),
+                               unknown=tuple(map(move, result.unknown)))
 
 
 _CACHE: list[tuple[Corpus, Report]] = []

@@ -5,6 +5,7 @@ completion and exceptions), each conflict shown by a minimal witness scene."""
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import re
 import time
@@ -44,33 +45,101 @@ class Pair:
 def conflicts(ctx: Context) -> CheckResult:
     """Every candidate pair, decided on scenes of up to k entities; the pairs that a priority
     orders and that fire together once the priorities' defeats are ignored are reported apart,
-    as resolved (the defeats make them never conflict)."""
+    as resolved (the defeats make them never conflict). With a verdict cache, only the pairs
+    whose dependency cone changed are decided, over the union of their cones."""
     start = time.perf_counter()
-    g = ctx.ground
     pairs = candidate_pairs(ctx)
+    keys = {p.name: ctx.cones.key("conflicts", (p.left, p.right), p.name) for p in pairs}
+    outcome: dict[str, tuple[object, ...]] = {}
+    if ctx.cache is not None:
+        for p in pairs:
+            if (hit := ctx.cache.get(keys[p.name])) is not None:
+                outcome[p.name] = hit
+    todo = [p for p in pairs if p.name not in outcome]
+    extra: list[Finding] = []
+    if todo:
+        ctx.say(f"conflicts: deciding {len(todo)} of {len(pairs)} pairs")
+        whole = len(todo) == len(pairs)
+        sub = ctx if whole else ctx.restricted(ctx.cones.of(r for p in todo
+                                                             for r in (p.left, p.right)))
+        decided, extra = _decide(sub, todo, whole)
+        if ctx.cache is not None:
+            ctx.cache.stats.count("conflicts", [p.name for p in todo])
+            for name, value in decided.items():
+                if not extra:  # an unexplained violation: decide every pair again next time
+                    ctx.cache.put(keys[name], value, _known(value))
+        outcome.update(decided)
+    names = sorted(outcome)
+    findings = [_located(ctx, outcome[n][1]) for n in names if outcome[n][0] == "met"]
+    unknowns = [_located(ctx, outcome[n][1]) for n in names
+                if outcome[n][0] == "unknown"] + extra
+    resolved = [r for n in names if isinstance(r := outcome[n][2], Resolution)]
+    met = len(findings)
+    apart = len(pairs) - met - len(unknowns) + len(extra) - len(resolved)
+    return CheckResult("conflicts", len(pairs), tuple(findings), tuple(unknowns),
+                       time.perf_counter() - start, _encoding(ctx),
+                       (_note(len(pairs), apart, len(resolved), ctx),), tuple(resolved))
+
+
+def _located(ctx: Context, f: object) -> Finding:
+    """A finding from the cache gets the spans of the rules as they are now."""
+    assert isinstance(f, Finding)
+    return dataclasses.replace(f, spans=ctx.spans(f.rules))
+
+
+def _decide(ctx: Context, pairs: list[Pair], whole: bool
+            ) -> tuple[dict[str, tuple[object, ...]], list[Finding]]:
+    """(kind, finding, resolution) of each pair, kind "met", "never" or "unknown"; and the
+    unexplained-violation unknown (only when every pair of the corpus is asked)."""
+    g = ctx.ground
     goals = _Goals(g)
-    resolved = _resolved(ctx, goals, pairs)
-    by_name = {p.name: p for p in pairs}
+    resolved = {f"{r.higher}|{r.lower}|{r.constraint}": r for r in _resolved(ctx, goals, pairs)}
     used = conclusion_exclusions(ctx.vocab, derived_heads(ctx.program))
     first = check(g.solver, [assume(g.solver, goals.violated(used))]) if pairs else None
+    formulas = {p.name: goals.pair(p) for p in pairs}
     if first is not None and first.result == "unsat":
         met: dict[str, Answer] = {}  # one check settles every pair
         unknown: dict[str, Answer] = {}
     else:
-        formulas = {p.name: goals.pair(p) for p in pairs}
         met, _never, unknown = cover(g.solver, formulas)
-    findings = [_finding(ctx, goals, by_name[n], formulas[n]) for n in sorted(met)]
-    unknowns = [timeout_finding("conflicts", f"rules {by_name[n].left} and {by_name[n].right}",
-                                ans.satisfiability(ctx.options.bound),
-                                (by_name[n].left, by_name[n].right),
-                                ctx.spans((by_name[n].left, by_name[n].right)))
-                for n, ans in sorted(unknown.items())]
-    if first is not None and first.result == "sat" and not met and not unknown:
-        unknowns.append(_unexplained(ctx, first.seconds))  # never read as passed
-    apart = len(pairs) - len(met) - len(unknown) - len(resolved)
-    return CheckResult("conflicts", len(pairs), tuple(findings), tuple(unknowns),
-                       time.perf_counter() - start, _encoding(ctx),
-                       (_note(len(pairs), apart, len(resolved), ctx),), tuple(resolved))
+    out: dict[str, tuple[object, ...]] = {}
+    for p in pairs:
+        res = resolved.get(f"{p.left}|{p.right}|{p.constraint}") or \
+            resolved.get(f"{p.right}|{p.left}|{p.constraint}")
+        if p.name in met:
+            out[p.name] = ("met", _strip(_witnessed(ctx, goals, p, formulas[p.name])), res)
+        elif p.name in unknown:
+            out[p.name] = ("unknown", _strip(timeout_finding(
+                "conflicts", f"rules {p.left} and {p.right}",
+                unknown[p.name].satisfiability(ctx.options.bound), (p.left, p.right), ())), res)
+        else:
+            out[p.name] = ("never", None, res)
+    extra = []
+    if whole and first is not None and first.result == "sat" and not met and not unknown:
+        extra.append(_unexplained(ctx, first.seconds))  # never read as passed
+    return out, extra
+
+
+def _witnessed(ctx: Context, goals: _Goals, p: Pair, goal: z3.BoolRef) -> Finding:
+    """The pair's finding, its witness searched over the pair's own dependency cone: a smaller
+    grounding, and a witness that depends on the pair's rules only, so that the same pair gives
+    the same witness in any corpus (with the verdict cache or without it)."""
+    cone = ctx.cones.of((p.left, p.right))
+    if len(cone) == len(ctx.rules):
+        return _finding(ctx, goals, p, goal)
+    own = ctx.restricted(cone)
+    mine = _Goals(own.ground)
+    return _finding(own, mine, p, mine.pair(p))
+
+
+def _known(value: tuple[object, ...]) -> bool:
+    """Not an unknown (a Z506 of the pair, or of its witness)."""
+    f = value[1]
+    return value[0] == "never" or (isinstance(f, Finding) and f.code != CODES["timeout"])
+
+
+def _strip(f: Finding) -> Finding:
+    return dataclasses.replace(f, spans=())
 
 
 def _resolved(ctx: Context, goals: _Goals, pairs: list[Pair]) -> list[Resolution]:
@@ -261,7 +330,11 @@ def _finding(ctx: Context, goals: _Goals, p: Pair, goal: z3.BoolRef) -> Finding:
 def minimal_witness(g: Grounding, goal: z3.BoolRef
                     ) -> tuple[Witness | None, z3.ModelRef | None, float]:
     """A scene satisfying the goal: fewest entities first, then the most general sorts, then
-    a subset-minimal set of facts (every other fact absent, so the closure replays it)."""
+    a subset-minimal set of facts (every other fact absent, so the closure replays it).
+
+    Each choice is made in a fixed order (entities in order, sorts from the most general, facts
+    in sorted order, each absent when it can be), never read off a model: the witness depends
+    on the question only, not on the solver's state, so it is the same in any run."""
     spent = 0.0
     size = None
     for m in range(1, g.k + 1):
@@ -278,8 +351,10 @@ def minimal_witness(g: Grounding, goal: z3.BoolRef
     base = [goal, *([b] if (b := g.at_most(size)) is not None else [])]
     sorts, extra = _general_sorts(g, base, size)
     spent += extra
+    if sorts is None:
+        return None, None, spent
     fixed = base + [g.sort_is(e, i) for e, i in enumerate(sorts)]
-    facts, model, extra = _minimal_facts(g, fixed)
+    facts, model, extra = _minimal_facts(g, fixed, size)
     spent += extra
     if model is None:
         return None, None, spent
@@ -288,61 +363,63 @@ def minimal_witness(g: Grounding, goal: z3.BoolRef
     return Witness(ents, tuple(_atom_text(k, index) for k in facts)), model, spent
 
 
-def _general_sorts(g: Grounding, base: list[z3.BoolRef], size: int) -> tuple[list[int], float]:
-    """Each entity's sort, tried from the most general down, keeping the first that works."""
-    spent = 0.0
-    model = g.solver.model()
-    own = [_own_sort(g, model, e) for e in range(size)]
+def _general_sorts(g: Grounding, base: list[z3.BoolRef], size: int
+                   ) -> tuple[list[int] | None, float]:
+    """Each entity's sort in turn, the first that works in the order root first (fewest
+    ancestors, then by name); None when a check gives up."""
+    order = sorted(range(len(g.sorts)),
+                   key=lambda i: (len(g.vocab.ancestors(g.sorts[i])), g.sorts[i]))
+    spent, chosen = 0.0, list[int]()
     for e in range(size):
-        for s in _from_general(g, g.sorts[own[e]]):
-            if s == own[e]:
-                break
-            trial = [*base, *(g.sort_is(i, own[i] if i != e else s) for i in range(size))]
-            ans = check(g.solver, trial)
+        for i in order:
+            ans = check(g.solver, [*base, *(g.sort_is(d, c) for d, c in enumerate(chosen)),
+                                   g.sort_is(e, i)])
             spent += ans.seconds
             if ans.result == "sat":
-                own[e] = s
+                chosen.append(i)
                 break
-    return own, spent
-
-
-def _own_sort(g: Grounding, model: z3.ModelRef, e: int) -> int:
-    return next(i for i in range(len(g.sorts)) if z3.is_true(model.eval(g.sort_is(e, i), True)))
-
-
-def _from_general(g: Grounding, sort: str) -> list[int]:
-    chain = list(reversed(g.vocab.ancestors(sort)))  # the root first
-    if sort not in chain:
-        chain.append(sort)
-    return [g.sorts.index(s) for s in chain if s in g.sorts]
-
-
-def _minimal_facts(g: Grounding, fixed: list[z3.BoolRef]
-                   ) -> tuple[list[Key], z3.ModelRef | None, float]:
-    ans = check(g.solver, fixed)
-    spent = ans.seconds
-    if ans.result != "sat":
-        return [], None, spent
-    model = g.solver.model()
-    facts = [k for k, v in sorted(g.edb.items()) if z3.is_true(model.eval(v, True))]
-    i = 0
-    while i < len(facts):
-        trial = facts[:i] + facts[i + 1:]
-        ans = check(g.solver, [*fixed, *_exactly(g, trial)])
-        spent += ans.seconds
-        if ans.result == "sat":
-            facts = trial
+            if ans.result == "unknown":
+                return None, spent
         else:
-            i += 1
-    ans = check(g.solver, [*fixed, *_exactly(g, facts)])
+            return None, spent
+    return chosen, spent
+
+
+def _minimal_facts(g: Grounding, fixed: list[z3.BoolRef], size: int
+                   ) -> tuple[list[Key], z3.ModelRef | None, float]:
+    """The scene facts, decided one by one in sorted order: absent when the rest can still
+    follow, else present. Every fact kept is needed given the others (subset-minimal)."""
+    absent = _absent(g)
+    keys = sorted(g.edb)
+    decided = [absent[k] for k in keys if any(a >= size for a in k[1])]
+    facts: list[Key] = []
+    spent = 0.0
+    for k in (k for k in keys if all(a < size for a in k[1])):
+        ans = check(g.solver, [*fixed, *decided, absent[k]])
+        spent += ans.seconds
+        if ans.result == "unknown":
+            return [], None, spent
+        if ans.result == "sat":
+            decided.append(absent[k])
+        else:
+            decided.append(g.edb[k])
+            facts.append(k)
+    ans = check(g.solver, [*fixed, *decided])
     spent += ans.seconds
     return facts, (g.solver.model() if ans.result == "sat" else None), spent
 
 
-def _exactly(g: Grounding, facts: list[Key]) -> list[z3.BoolRef]:
-    """Assumptions: these scene facts hold and no other does (the closure's closed world)."""
-    chosen = set(facts)
-    return [v if k in chosen else z3.Not(v) for k, v in g.edb.items()]
+def _absent(g: Grounding) -> dict[Key, z3.BoolRef]:
+    """Not(fact) for every scene fact, built once per grounding."""
+    absent: dict[Key, z3.BoolRef] = g.__dict__.setdefault("_absent", {})
+    for k, v in g.edb.items():
+        if k not in absent:
+            absent[k] = z3.Not(v)
+    return absent
+
+
+def _own_sort(g: Grounding, model: z3.ModelRef, e: int) -> int:
+    return next(i for i in range(len(g.sorts)) if z3.is_true(model.eval(g.sort_is(e, i), True)))
 
 
 def _names(g: Grounding, model: z3.ModelRef) -> dict[int, str]:

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from collections.abc import Callable, Iterable
 from functools import cached_property
 
 from golsc_rules.errors import Span
 from golsc_rules.ir.corpus import Corpus
 from golsc_rules.ir.program import Program, lower
 from golsc_rules.ir.rules import Rule
+from golsc_rules.logic.cache import Cones, VerdictCache
 from golsc_rules.logic.fol import FolEncoding
 from golsc_rules.logic.ground import Grounding
 from golsc_rules.logic.solver import DEFAULT_BOUND, DEFAULT_TIMEOUT, limit
@@ -31,10 +33,32 @@ class Context:
         self.rules: tuple[Rule, ...] = corpus.rules
         # rules some model of the grounding shows firing, shared by redundancy and vacuity
         self.fired: set[str] = set()
+        self.cache: VerdictCache | None = None
+        self.progress: Callable[[str], None] | None = None
+        self._priorities = corpus.priorities.pairs
+
+    def restricted(self, rule_ids: Iterable[str]) -> Context:
+        """The same corpus with only these rules (a union of dependency cones: the checks'
+        verdicts about them are the same as over the whole corpus); no cache."""
+        ids = set(rule_ids)
+        sub = Context(self.corpus, self.options)
+        sub.rules = tuple(r for r in self.rules if r.id in ids)
+        sub._priorities = frozenset((h, lo) for h, lo in self._priorities
+                                   if h in ids and lo in ids)
+        return sub
+
+    def say(self, message: str) -> None:
+        """Progress of a long check, for the command line to show (or not)."""
+        if self.progress is not None:
+            self.progress(message)
+
+    @cached_property
+    def cones(self) -> Cones:
+        return Cones(self.program, self._priorities)
 
     @cached_property
     def program(self) -> Program:
-        return lower(self.rules, self.vocab, self.corpus.priorities.pairs)
+        return lower(self.rules, self.vocab, self._priorities)
 
     @cached_property
     def fol(self) -> FolEncoding:
