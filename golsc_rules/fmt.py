@@ -29,8 +29,10 @@ class FormatResult:
 
 def _same(a: ast.AFile, b: ast.AFile) -> bool:
     """Same rules (every field, formulas as trees), the same priority declarations and the
-    same comments in the same order."""
-    if [c.text for c in a.comments] != [c.text for c in b.comments] or len(a.rules) != len(b.rules):
+    same comments (as a multiset: putting the fields in canonical order moves the trailing
+    comments with them)."""
+    if sorted(c.text for c in a.comments) != sorted(c.text for c in b.comments) \
+            or len(a.rules) != len(b.rules):
         return False
     if [(p.groups, p.note.value if p.note else None) for p in a.priorities] != \
             [(p.groups, p.note.value if p.note else None) for p in b.priorities]:

@@ -82,19 +82,16 @@ def test_fmt_is_idempotent_on_the_bundled_corpus(path):
 def test_canonical_layout():
     out = fmt(UGLY)
     assert out == '''# file header
-rule TS-001 "Yield to a pedestrian in your path"
-  # after the title
-  # the digest
+rule TS-001 "Yield to a pedestrian in your path"  # after the title
   handbook "Pedestrians and crosswalks > Crosswalks"
-  source "H24"
+  source "H24"  # the digest
   fol forall x, y. Vehicle(x) & Pedestrian(y) & InPathOf(y, x) -> must Yield(x, y)
   english "If x is a vehicle and a pedestrian y is in the path of x, then x must yield to y."
 
 # between rules
 rule TS-002 "Stop"
-  # inside the formula
   handbook "Right-of-way and intersections > Stopping"
-  fol forall x. Stopped(x) -> must Stop(x)
+  fol forall x. Stopped(x) -> must Stop(x)  # inside the formula
 
 # at the end
 '''

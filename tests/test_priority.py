@@ -110,7 +110,8 @@ def test_fmt_keeps_declarations_notes_and_comments_and_is_idempotent() -> None:
     text = (RULES + "priority   GT-101 >GT-102  # why\n  note \"the statute\"\n"
             f"priority GT-103 > (GT-104,GT-105)\npriority {long}\n")
     once = format_source(Source.of("f.rules", text))
-    assert "priority GT-101 > GT-102\n  note \"the statute\"\n" in once
+    # a trailing comment stays on its line (issue 9)
+    assert "priority GT-101 > GT-102  # why\n  note \"the statute\"\n" in once
     assert "priority GT-103 > (GT-104, GT-105)\n" in once
     assert "# why" in once and all(len(line) <= 96 for line in once.splitlines())
     assert format_source(Source.of("f.rules", once)) == once

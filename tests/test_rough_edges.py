@@ -167,7 +167,7 @@ def test_prove_rlimit_gives_the_same_report_twice_and_unknown_where_it_is_hit():
 def test_prove_rlimit_large_enough_answers(tmp_path):
     r = cli("prove", "--rlimit", "10000000", "--rules", "docs/examples/prove/fixed.rules")
     assert r.code == 0, r.output
-    assert r.stdout.splitlines()[-1] == "2 rules: passed"
+    assert r.stdout.splitlines()[-1] == "2 rules: passed up to 4 entities"
 
 
 def test_prove_rlimit_must_be_positive():

@@ -34,8 +34,9 @@ def register(app: typer.Typer) -> None:
     app.command("export")(export)
 
 
-def closure(facts: Annotated[Path, typer.Option("--facts", help="A scene file (JSON): "
-                                                "entities and observed facts.")],
+def closure(facts: Annotated[Path, typer.Option("--facts", help="A scene file: a JSON "
+                                                "object (entities and observed facts) or "
+                                                "English fact sentences; - reads stdin.")],
             output_format: Annotated[ClosureFormat, typer.Option(
                 "--format", help="Output format.")] = ClosureFormat.text,
             rules: RulesOpt = None, vocab: VocabOpt = None,
@@ -71,9 +72,15 @@ def _json(engine, d) -> dict[str, object]:  # type: ignore[no-untyped-def]
             "absent": [engine.exception_text(a) for a in d.absent]}
 
 
+# The keys of golsc_rules.export.EXPORTERS (a test keeps them equal), listed in --help
+# without importing the exporters for every command.
+EXPORT_FORMATS = ("asp", "smtlib", "tptp")
+
+
 def export(to: Annotated[str, typer.Option(
-    "--to", help="Target language: asp (clingo), smtlib (SMT-LIB 2), tptp (TPTP FOF). With "
-    "--facts, smtlib and tptp give the ground completion over the scene (docs/exports.md).")],
+    "--to", metavar="|".join(EXPORT_FORMATS),
+    help="Target language: asp (clingo), smtlib (SMT-LIB 2), tptp (TPTP FOF). With --facts, "
+    "smtlib and tptp give the ground completion over the scene (docs/exports.md).")],
            rules: RulesOpt = None, vocab: VocabOpt = None,
            facts: Annotated[Optional[Path], typer.Option(
                "--facts", help="Also export this scene's facts.")] = None,

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Collection
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated, NoReturn, Optional, TypeVar
+from typing import TYPE_CHECKING, Annotated, Any, NoReturn, Optional, TypeVar
 
 import typer
 
@@ -15,6 +15,7 @@ from golsc_rules.errors import Diagnostic, GolscError, Severity, error
 if TYPE_CHECKING:
     from golsc_rules.config import Config, CorpusChoice
     from golsc_rules.ir.corpus import Corpus
+    from golsc_rules.ir.rules import Rule
     from golsc_rules.ir.rounds import Round
     from golsc_rules.ir.scene import Scene
     from golsc_rules.ir.vocabulary import Vocabulary
@@ -24,17 +25,26 @@ if TYPE_CHECKING:
 EXIT_CLEAN, EXIT_FINDINGS, EXIT_USAGE = 0, 1, 2
 T = TypeVar("T")
 
+def flag(*decls: str, **kw: Any) -> Any:
+    """A boolean option: help shows no `<bool>` placeholder."""
+    return typer.Option(*decls, metavar="", **kw)
+
+
 RulesOpt = Annotated[Optional[list[Path]], typer.Option(
-    "--rules", help="Rule files or folders, instead of the configured or bundled corpus.",
+    "--rules", metavar="PATH",
+    help="Rule files or folders, instead of the configured or bundled corpus.",
     show_default=False)]
 VocabOpt = Annotated[Optional[list[Path]], typer.Option(
-    "--vocab", help="Vocabulary files or folders (default: the configured ones, else those found "
+    "--vocab", metavar="PATH",
+    help="Vocabulary files or folders (default: the configured ones, else those found "
     "with the rules, else the bundled vocabulary).", show_default=False)]
 ExtendRulesOpt = Annotated[Optional[list[Path]], typer.Option(
-    "--extend-rules", help="Rule files or folders added to the corpus (the configured or "
+    "--extend-rules", metavar="PATH",
+    help="Rule files or folders added to the corpus (the configured or "
     "bundled one), to check or use them together.", show_default=False)]
 ExtendVocabOpt = Annotated[Optional[list[Path]], typer.Option(
-    "--extend-vocab", help="Vocabulary files or folders added to the corpus's vocabulary.",
+    "--extend-vocab", metavar="PATH",
+    help="Vocabulary files or folders added to the corpus's vocabulary.",
     show_default=False)]
 
 SMALL_CORPUS = 10  # [rules] fewer, without the bundled corpus, and a corpus check means little
@@ -152,6 +162,28 @@ def usage_error(message: str, help_: str = "") -> NoReturn:
     if help_:
         typer.echo(f"  help: {help_}", err=True)
     raise typer.Exit(EXIT_USAGE)
+
+
+OWN_RULE_HELP = ("for a rule of your own, `--extend-rules FILE` adds its file to the corpus; "
+                 "`--rules FILE` reads only that file")
+
+
+def find_rule_or_exit(corpus: Corpus, rule_id: str, own_corpus: bool = False) -> Rule:
+    """The rule with this id: the exact id first, else the one id equal to it ignoring case
+    (`rw-008`); otherwise exit 2 with the near ids and, on the default corpus, how to add a
+    rule of one's own (`own_corpus`: the user passed --rules or --extend-rules)."""
+    import difflib
+
+    exact = corpus.rule(rule_id)
+    if exact is not None:
+        return exact
+    folded = [r for r in corpus.rules if r.id.casefold() == rule_id.casefold()]
+    if len(folded) == 1:
+        return folded[0]
+    ids = [r.id for r in corpus.rules]
+    near = [r.id for r in folded] or difflib.get_close_matches(rule_id.upper(), ids, n=3)
+    usage_error(f"no rule {rule_id}" + (f"; did you mean {', '.join(near)}?" if near else ""),
+                "" if own_corpus else OWN_RULE_HELP)
 
 
 def load_corpus_or_exit(rules: Optional[list[Path]], vocab: Optional[list[Path]],

@@ -7,7 +7,7 @@ import sys
 import traceback
 from enum import Enum
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated, Any, Optional
 
 import typer
 
@@ -23,9 +23,12 @@ from golsc_rules.cli.common import (
     VocabOpt,
     configured_rule_paths,
     corpus_choice,
+    flag,
+    find_rule_or_exit,
     load_corpus_or_exit,
     plural,
     say_corpus,
+    usage_error,
     session_config,
     source_lookup,
 )
@@ -89,19 +92,19 @@ def _print_version(value: bool) -> None:
 
 
 @app.callback()
-def main(debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of internal "
+def main(debug: Annotated[bool, flag("--debug", help="Show tracebacks of internal "
                                              "errors.")] = False,
-         version: Annotated[bool, typer.Option("--version", help="Print the version.",
+         version: Annotated[bool, flag("--version", "-V", help="Print the version.",
                                                callback=_print_version, is_eager=True)] = False,
-         verbose: Annotated[bool, typer.Option("--verbose", help="Say on standard error which "
+         verbose: Annotated[bool, flag("--verbose", help="Say on standard error which "
                                                "corpus and config file a command read.")]
          = False,
          config: Annotated[Optional[Path], typer.Option(
              "--config", help="Read this golsc-rules.toml or pyproject.toml instead of "
              "looking for one from the working folder up.", show_default=False)] = None,
-         isolated: Annotated[bool, typer.Option("--isolated", help="Read no config file.")]
+         isolated: Annotated[bool, flag("--isolated", help="Read no config file.")]
          = False,
-         no_cache: Annotated[bool, typer.Option("--no-cache", help="Parse the corpus again "
+         no_cache: Annotated[bool, flag("--no-cache", help="Parse the corpus again "
                                                 "instead of reading the user cache (also "
                                                 "GOLSC_RULES_NO_CACHE=1).")] = False
          ) -> None:
@@ -118,20 +121,22 @@ def main(debug: Annotated[bool, typer.Option("--debug", help="Show tracebacks of
 def lint(paths: PathsArg = None, vocab: VocabOpt = None, extend_rules: ExtendRulesOpt = None,
          extend_vocab: ExtendVocabOpt = None,
          select: Annotated[Optional[list[str]], typer.Option(
-             "--select", help="Report only these codes or prefixes (comma-separated); files "
-             "that cannot be read or parsed are always reported.")] = None,
+             "--select", metavar="CODES", help="Report only these codes or prefixes "
+             "(comma-separated); files that cannot be read or parsed are always reported.")]
+         = None,
          ignore: Annotated[Optional[list[str]], typer.Option(
-             "--ignore", help="Do not report these codes or prefixes (comma-separated).")] = None,
+             "--ignore", metavar="CODES",
+             help="Do not report these codes or prefixes (comma-separated).")] = None,
          output_format: Annotated[LintFormat, typer.Option(
              "--format", help="Output format.")] = LintFormat.text,
-         deep: Annotated[bool, typer.Option("--deep", help="Also run the checks that need Z3.")]
+         deep: Annotated[bool, flag("--deep", help="Also run the checks that need Z3.")]
          = False,
-         exit_zero: Annotated[bool, typer.Option(
+         exit_zero: Annotated[bool, flag(
              "--exit-zero", help="Exit 0 even when there are findings.")] = False,
-         statistics: Annotated[bool, typer.Option(
+         statistics: Annotated[bool, flag(
              "--statistics", help="Print the number of findings per code instead of the "
              "findings (text or json).")] = False,
-         fix: Annotated[bool, typer.Option(
+         fix: Annotated[bool, flag(
              "--fix", help="Apply the certain fixes (a misspelt predicate with one close "
              "declared name), in files that then lint with fewer errors.")] = False) -> None:
     """Check rule files: syntax, vocabulary, sorts, variables, citations. Exit 1 on findings."""
@@ -229,9 +234,9 @@ def _lint_findings(result: LintResult, output_format: LintFormat) -> None:
 
 @app.command()
 def fmt(paths: PathsArg = None,
-        check: Annotated[bool, typer.Option("--check", help="Change nothing; exit 1 if a file "
+        check: Annotated[bool, flag("--check", help="Change nothing; exit 1 if a file "
                                             "would be reformatted.")] = False,
-        diff: Annotated[bool, typer.Option("--diff", help="Change nothing; print a unified diff "
+        diff: Annotated[bool, flag("--diff", help="Change nothing; print a unified diff "
                                            "of what would change and exit 1 if a file would "
                                            "be reformatted.")] = False) -> None:
     """Rewrite rule files in the canonical layout (atomically, only if the rules stay the same)."""
@@ -288,15 +293,10 @@ def show(rule_id: Annotated[str, typer.Argument(help="A rule id, e.g. RW-008.")]
     from golsc_rules.render.english import rule_sentence
     from golsc_rules.render.fol import rule_text
 
-    # read, not linted: errors exit 2
-    corpus = load_corpus_or_exit(paths, vocab, (), extend_rules, extend_vocab)
-    rule = corpus.rule(rule_id)
-    if rule is None:
-        import difflib
-        near = difflib.get_close_matches(rule_id, [r.id for r in corpus.rules], n=3)
-        typer.echo(f"error: no rule {rule_id}" + (f"; did you mean {', '.join(near)}?"
-                                                   if near else ""), err=True)
-        raise typer.Exit(EXIT_USAGE)
+    # read, not linted: errors exit 2, except R406, whose help sends the author here to
+    # compare the English form with the FOL one (the reference, docs/cli.md)
+    corpus = load_corpus_or_exit(paths, vocab, ("R406",), extend_rules, extend_vocab)
+    rule = find_rule_or_exit(corpus, rule_id, bool(paths or extend_rules))
     try:
         english = rule_sentence(corpus.vocabulary, rule.logic)
     except GolscError:
@@ -328,12 +328,21 @@ def _rule_json(rule, english):  # type: ignore[no-untyped-def]
             "location": str(rule.span) if rule.span else None}
 
 
+class ListFormat(str, Enum):
+    text = "text"
+    json = "json"
+
+
+ListFormatOpt = Annotated[ListFormat, typer.Option("--format", help="Output format.")]
+
+
 @app.command("list")
 def list_rules(section: Annotated[Optional[str], typer.Option(
                    "--section", help="Only rules whose handbook citation starts with this "
                    "(case-insensitive).")] = None,
                paths: RulesOpt = None, vocab: VocabOpt = None,
-               extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
+               extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None,
+               output_format: ListFormatOpt = ListFormat.text) -> None:
     """List the rules: id, modality, title and handbook section."""
     # read, not linted: errors exit 2
     corpus = load_corpus_or_exit(paths, vocab, (), extend_rules, extend_vocab)
@@ -344,10 +353,20 @@ def list_rules(section: Annotated[Optional[str], typer.Option(
         typer.echo(f"error: no rule cites a section starting with {section!r}", err=True)
         typer.echo(f"  help: the chapters are: {chapters}", err=True)
         raise typer.Exit(EXIT_USAGE)
+    if output_format is ListFormat.json:
+        typer.echo(json.dumps([_list_json(r) for r in rules], indent=2, ensure_ascii=False))
+        return
     for r in rules:
         modal = "/".join(m.words for m in r.logic.modalities)
         typer.echo(f"{r.id:<9} {modal:<9} {r.title}  [{r.citation.handbook}]")
     typer.echo(_count(len(rules), "rule"))
+
+
+def _list_json(r) -> dict[str, object]:  # type: ignore[no-untyped-def]
+    """One rule of `list --format json`: what the text line shows, and where it is."""
+    return {"id": r.id, "modality": [m.words for m in r.logic.modalities], "title": r.title,
+            "handbook": r.citation.handbook, "path": r.span.path if r.span else None,
+            "line": r.span.line if r.span else None}
 
 
 class FactSyntax(str, Enum):
@@ -391,8 +410,9 @@ def facts(file: Annotated[Path, typer.Argument(help="A scene description: Englis
     if diags:
         typer.echo(render_text(diags, lambda p: src), err=True)
         raise typer.Exit(EXIT_FINDINGS)
-    if as_ is RuleForm.json:
-        typer.echo(json.dumps([str(x) for x in lits], indent=2))
+    if as_ is RuleForm.json:  # a scene object `closure`, `prove --facts` and `export` read
+        from golsc_rules.ir.scene import scene_json
+        typer.echo(json.dumps(scene_json(vocabulary, list(lits)), indent=2))
     elif as_ is RuleForm.english:
         from golsc_rules.ir import formula as F
         for x in lits:
@@ -405,11 +425,48 @@ def facts(file: Annotated[Path, typer.Argument(help="A scene description: Englis
 
 
 @app.command("rules")
-def lint_rules() -> None:
-    """List the lint codes with their names and summaries."""
+def lint_rules(code: Annotated[Optional[str], typer.Argument(
+                   help="A lint code, e.g. Q303: print its documentation.",
+                   show_default=False)] = None,
+               output_format: ListFormatOpt = ListFormat.text) -> None:
+    """List the lint codes with their names and summaries, or document one code."""
     from golsc_rules.lint.registry import all_rules
-    for code, cls in all_rules().items():
-        typer.echo(f"{code}  {cls.severity.value:<7} {cls.name:<32} {cls.summary()}")
+
+    registry = all_rules()
+    if code is not None:
+        _lint_code(registry, code, output_format)
+        return
+    if output_format is ListFormat.json:
+        typer.echo(json.dumps([_code_json(cls) for cls in registry.values()], indent=2))
+        return
+    for name, cls in registry.items():
+        typer.echo(f"{name}  {cls.severity.value:<7} {cls.name:<32} {cls.summary()}")
+
+
+def _code_json(cls) -> dict[str, object]:  # type: ignore[no-untyped-def]
+    return {"code": cls.code, "name": cls.name, "severity": cls.severity.value,
+            "summary": cls.summary(), "deep": bool(cls.deep)}
+
+
+def _lint_code(registry: dict[str, Any], code: str, output_format: ListFormat) -> None:
+    """`rules CODE`: the code's page (the text of docs/lint/CODE.md, made from the rule's
+    docstring, so an installed command needs no docs folder)."""
+    import difflib
+
+    from golsc_rules.reference import GENERATED, lint_page
+
+    cls = registry.get(code.upper())
+    if cls is None:
+        near = difflib.get_close_matches(code.upper(), list(registry), n=3)
+        usage_error(f"no lint code {code}" + (f"; did you mean {', '.join(near)}?" if near
+                                              else ""),
+                    "`golsc-rules rules` lists every code")
+    page = lint_page(cls).replace(GENERATED, "").replace("[All lint codes](index.md)", "")
+    page = page.rstrip() + "\n"
+    if output_format is ListFormat.json:
+        typer.echo(json.dumps({**_code_json(cls), "doc": page}, indent=2))
+    else:
+        typer.echo(page, nl=False)
 
 
 # Commands of the back-end layers, each module registering its commands on `app`.

@@ -17,6 +17,7 @@ from golsc_rules.cli.common import (
     ExtendVocabOpt,
     RulesOpt,
     VocabOpt,
+    flag,
     load_corpus_or_exit,
     print_diagnostics,
 )
@@ -75,9 +76,44 @@ def _cases(paths: list[Path] | None, corpus):  # type: ignore[no-untyped-def]
     return cases
 
 
+def _check_junit(junit: Path | None) -> None:
+    """A --junit path that cannot be written is bad input before anything runs."""
+    import os
+
+    if junit is None:
+        return
+    parent = junit.parent if str(junit.parent) else Path(".")
+    problem = ("it is a folder" if junit.is_dir() else
+               f"no such folder: {parent}" if not parent.is_dir() else
+               f"the folder {parent} is not writable" if not os.access(parent, os.W_OK) else "")
+    if problem:
+        _bad_input([error("E110", f"cannot write the JUnit file {junit}: {problem}", None,
+                          "give a file path in a folder that exists")])
+
+
+def _select(cases, pattern: str | None, last_failed: bool):  # type: ignore[no-untyped-def]
+    from golsc_rules.testing.select import matching, only_last_failed
+
+    chosen = matching(cases, pattern) if pattern else list(cases)
+    if pattern and not chosen:
+        _bad_input([error("E110", f"no test case matches -k {pattern!r}", None,
+                          "-k keeps the cases whose id or title holds the text (any case)")])
+    return only_last_failed(chosen) if last_failed else chosen
+
+
 def test(paths: PathsArg = None, rules: RulesOpt = None, vocab: VocabOpt = None,
-         verbose: Annotated[bool, typer.Option("--verbose", "-v", help="Also show the proof "
+         verbose: Annotated[bool, flag("--verbose", "-v", help="Also show the proof "
                                                "of every goal that passes.")] = False,
+         quiet: Annotated[bool, flag("--quiet", "-q", help="Show only the failures, "
+                                             "the coverage count and the summary.")] = False,
+         pattern: Annotated[str | None, typer.Option(
+             "-k", metavar="PATTERN", help="Run only the cases whose id or title contains "
+             "PATTERN (ignoring case).", show_default=False)] = None,
+         exitfirst: Annotated[bool, flag("--exitfirst", "-x", help="Stop at the "
+                                                 "first failing case.")] = False,
+         last_failed: Annotated[bool, flag("--lf", "--last-failed", help="Run only "
+                                                   "the cases that failed last time (all when "
+                                                   "none did).")] = False,
          junit: Annotated[Path | None, typer.Option(
              "--junit", help="Also write the results as JUnit XML to this file.")] = None,
          output_format: Annotated[TestFormat, typer.Option(
@@ -85,11 +121,16 @@ def test(paths: PathsArg = None, rules: RulesOpt = None, vocab: VocabOpt = None,
          extend_rules: ExtendRulesOpt = None, extend_vocab: ExtendVocabOpt = None) -> None:
     """Run regression cases: a scene, goals that must (`expect`, optionally `by` rules) or must
     not (`reject`) follow. Exit 0 all pass, 1 a failure, 2 bad input."""
+    from golsc_rules.ir.corpus import find_files
     from golsc_rules.testing import report, run_suite
+    from golsc_rules.testing.select import coverage_rules, write_last_failed
 
+    _check_junit(junit)
     corpus, engine = _engine(rules, vocab, extend_rules, extend_vocab)
-    cases = _cases(paths, corpus)
-    result = run_suite(engine, cases, [r.id for r in corpus.rules])
+    cases = _select(_cases(paths, corpus), pattern, last_failed)
+    covered = coverage_rules(corpus.rules, find_files(paths, ".tests") if paths else [])
+    result = run_suite(engine, cases, covered, exitfirst)
+    write_last_failed(result, [c.case_id for c in result.cases])
     if junit is not None:
         try:
             junit.write_text(report.render_junit(result), encoding="utf-8")
@@ -99,5 +140,5 @@ def test(paths: PathsArg = None, rules: RulesOpt = None, vocab: VocabOpt = None,
     if output_format is TestFormat.json:
         typer.echo(report.render_json(result))
     else:
-        typer.echo(report.render_text(result, verbose))
+        typer.echo(report.render_text(result, verbose, quiet, len(cases) - len(result.cases)))
     raise typer.Exit(EXIT_FINDINGS if result.failed else EXIT_CLEAN)

@@ -60,7 +60,8 @@ def build_case(a: ACase, src: Source, vocab: Vocabulary, english: EnglishGrammar
         diags.extend(d)
         facts += lits
     all_facts = sort_facts(vocab, entities) + list(facts)
-    diags.extend(validate_facts(vocab, entities, all_facts))
+    declared = frozenset(name for name, _, _ in a.entities)  # a bad sort is reported once
+    diags.extend(validate_facts(vocab, entities, all_facts, declared=declared, style="tests"))
     goals = []
     for g in a.goals:
         lits, d = from_fol((g.literal,), vocab)
@@ -69,13 +70,16 @@ def build_case(a: ACase, src: Source, vocab: Vocabulary, english: EnglishGrammar
             if rid not in rule_ids:
                 near = difflib.get_close_matches(rid, sorted(rule_ids), n=1)
                 diags.append(error("E141", f"no rule {rid}", span,
-                                   f"did you mean {near[0]}?" if near else "check the rule id"))
+                                   (f"did you mean {near[0]}? " if near else "")
+                                   + "for a rule of your own, `--extend-rules FILE` adds its "
+                                   "file to the corpus"))
         for lit in lits:
             if lit.modality is None:
                 diags.append(error("E140", f"goal {lit} is not a conclusion", g.literal.span,
                                    "goals are modal atoms such as MustYield(v1, p1)"))
-            diags.extend(check_arguments(vocab, entities, lit, "declare it under `entities`",
-                                         "change the entity's sort or the goal"))
+            diags.extend(check_arguments(vocab, entities, lit, "",
+                                         "change the entity's sort or the goal", declared,
+                                         "tests"))
             goals.append(Goal(lit, g.expected, tuple(r for r, _ in g.by)))
     if not a.goals:
         diags.append(error("E142", f"test {a.case_id} states no expectation", a.span,

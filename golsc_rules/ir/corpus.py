@@ -15,7 +15,7 @@ from golsc_rules.ir.vocabulary import Vocabulary, build_vocabulary
 from golsc_rules.resources import corpus_dir
 from golsc_rules.syntax import ast
 from golsc_rules.syntax.english import EnglishGrammar, build_english, parse_english_rule
-from golsc_rules.syntax.fol import parse_rules_file
+from golsc_rules.syntax.fol import parse_rules_file_recovering
 from golsc_rules.syntax.source import Source, read_source
 
 
@@ -140,9 +140,11 @@ def _load_file(path: Path) -> tuple[RuleFile, list[Diagnostic]]:
                 [error("E103", "file is empty: it holds no rules", src.span(0, 0),
                        "add a `rule` block, or remove the file")])
     try:
-        tree = parse_rules_file(src)
+        tree, syntax = parse_rules_file_recovering(src)
     except GolscError as exc:
         return RuleFile(name, src, None), exc.diagnostics
+    if syntax:  # the blocks after a syntax error are still checked
+        return RuleFile(name, src, tree), syntax
     if not tree.rules and not tree.priorities:
         return (RuleFile(name, src, tree),
                 [error("E103", "file holds no rules, only comments", src.span(0, 0),
@@ -184,7 +186,8 @@ def build_rule(a: ast.ARule, src: Source, vocab: Vocabulary, english: EnglishGra
             diags.append(error(
                 "R406", f"the {what} of {a.rule_id} disagree", span,
                 "make both state the same conditions in the same order; "
-                f"`golsc-rules show {a.rule_id} --as english` renders the FOL form"))
+                f"`golsc-rules show {a.rule_id} --as english` renders the FOL form "
+                f"(with `--extend-rules {src.path}` when the file is not in the corpus)"))
     citation = Citation(a.handbook[0].value if a.handbook else "",
                         tuple(s.value for s in a.statutes),
                         a.sources[0].value if a.sources else None,

@@ -9,6 +9,7 @@ from __future__ import annotations
 import difflib
 import json
 import re
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -153,7 +154,8 @@ def parse_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diag
         diags.extend(d)
         reported.extend(lits)
     facts.extend(reported)
-    diags.extend(validate_facts(vocab, entities, facts))
+    declared = frozenset(str(k) for k in data["entities"])  # a bad sort is reported once
+    diags.extend(validate_facts(vocab, entities, facts, declared=declared))
     if diags:
         return None, diags
     unique = tuple(dict.fromkeys(facts))
@@ -223,36 +225,53 @@ def _parse_fact(src: Source, span: Span, item: str, vocab: Vocabulary
 
 
 def validate_facts(vocab: Vocabulary, entities: dict[str, str], facts: list[GroundLiteral],
-                   where: str = "the scene") -> list[Diagnostic]:
+                   where: str = "the scene", declared: frozenset[str] = frozenset(),
+                   style: str = "json") -> list[Diagnostic]:
     """Every fact observable, over declared entities of fitting sorts, and consistent. `where`
-    names the facts in the E137 message (a round says "the view of v1")."""
+    names the facts in the E137 message (a round says "the view of v1"); `declared` holds the
+    names declared with a sort already reported as unknown (no E136 for them); `style` is the
+    syntax of the file the hints are about ("json" or "tests")."""
     out: list[Diagnostic] = []
     for lit in facts:
-        out.extend(_check_fact(vocab, entities, lit))
+        out.extend(_check_fact(vocab, entities, lit, declared, style))
     out.extend(_check_consistency(vocab, facts, where))
     return out
 
 
-def _check_fact(vocab: Vocabulary, entities: dict[str, str], lit: GroundLiteral
+def _check_fact(vocab: Vocabulary, entities: dict[str, str], lit: GroundLiteral,
+                declared: frozenset[str] = frozenset(), style: str = "json"
                 ) -> list[Diagnostic]:
     pred = vocab.predicates[lit.atom.pred]
     if lit.modality is not None or not pred.observable:
         return [error("E135", f"'{lit}' is not an observable fact: scenes report observations, "
                       "rules conclude duties", lit.span, "remove it from the scene")]
-    return check_arguments(vocab, entities, lit)
+    return check_arguments(vocab, entities, lit, declared=declared, style=style)
+
+
+def declare_hint(arg: str, sort: str, style: str = "json", noun: str = "") -> str:
+    """How to declare entity `arg`, in the syntax of the file it is missing from."""
+    if style == "tests":
+        return f"declare it under `entities`, e.g. `{arg}: {sort}`"
+    if style == "english":
+        return f"say what it is, e.g. `{arg} is {noun}.`"
+    return f"declare it in \"entities\", e.g. \"{arg}\": \"{sort}\""
 
 
 def check_arguments(vocab: Vocabulary, entities: dict[str, str], lit: GroundLiteral,
-                    declare: str = "", fit: str = "change the entity's sort or the fact"
+                    declare: str = "", fit: str = "change the entity's sort or the fact",
+                    declared: frozenset[str] = frozenset(), style: str = "json"
                     ) -> list[Diagnostic]:
     """E136 for an argument that is not a declared entity, V203 for one of the wrong sort (a
-    scene's fact, a test case's goal, a `prove` goal). `declare` replaces the help of E136."""
+    scene's fact, a test case's goal, a `prove` goal). `declare` replaces the help of E136;
+    names in `declared` (declared with an unknown sort, already reported) are skipped."""
     pred = vocab.predicates[lit.atom.pred]
     out = []
     for arg, sort in zip(lit.atom.args, pred.sorts):
+        if arg in declared and arg not in entities:
+            continue
         if arg not in entities:
-            out.append(error("E136", f"unknown entity {arg!r}", lit.span, declare or
-                             f"declare it in \"entities\", e.g. \"{arg}\": \"{sort}\""))
+            out.append(error("E136", f"unknown entity {arg!r}", lit.span,
+                             declare or declare_hint(arg, sort, style, _a(vocab, sort))))
         elif not vocab.is_subsort(entities[arg], sort):
             out.append(error("V203", f"{arg!r} is {_a(vocab, entities[arg])}, but {pred.name} "
                              f"needs {_a(vocab, sort)} here", lit.span, fit))
@@ -344,6 +363,9 @@ def read_source_file(path: Path, display: str | None = None
     """A file's text as a `Source`, or the diagnostic that says why it cannot be read (E110,
     or a decoding error): scenes and rounds alike."""
     try:
+        if str(path) == "-":  # standard input
+            return decode_source(sys.stdin.buffer.read(),
+                                 "<stdin>" if display in (None, "-") else display), []
         return decode_source(path.read_bytes(), display or str(path)), []
     except GolscError as exc:
         return None, exc.diagnostics
@@ -353,6 +375,56 @@ def read_source_file(path: Path, display: str | None = None
 
 def load_scene(path: Path, vocab: Vocabulary, display: str | None = None
                ) -> tuple[Scene | None, list[Diagnostic]]:
-    """Read and validate a scene file."""
+    """Read and validate a scene file: a JSON object, or English fact sentences (the format
+    `facts` reads) when the text does not start with `{`; `-` is standard input."""
     src, diags = read_source_file(path, display)
-    return (None, diags) if src is None else parse_scene(src, vocab)
+    if src is None:
+        return None, diags
+    if src.text.lstrip().startswith("{"):
+        return parse_scene(src, vocab)
+    return parse_english_scene(src, vocab)
+
+
+def parse_english_scene(src: Source, vocab: Vocabulary) -> tuple[Scene | None, list[Diagnostic]]:
+    """A scene written as English fact sentences: `v1 is a vehicle. v1 is stopped.`; the
+    sort sentences declare the entities."""
+    from golsc_rules.ir.facts import from_english
+    from golsc_rules.syntax.english import build_english, parse_english_facts
+
+    try:
+        nodes = parse_english_facts(build_english(vocab), vocab, src)
+    except GolscError as exc:
+        return None, exc.diagnostics
+    lits, diags = from_english(nodes, vocab)
+    if diags:
+        return None, diags
+    return scene_of_literals(vocab, list(lits), src.path, "english")
+
+
+def scene_entities(vocab: Vocabulary, lits: list[GroundLiteral]) -> dict[str, str]:
+    """name -> sort, from the positive sort facts (`Vehicle(v1)`): the most specific sort of
+    each entity, in the order the entities first appear."""
+    by_pred = {vocab.sort_predicate(s): s for s in vocab.sorts}
+    sorts: dict[str, list[str]] = {}
+    for lit in lits:
+        if not lit.negated and lit.modality is None and lit.atom.pred in by_pred:
+            sorts.setdefault(lit.atom.args[0], []).append(by_pred[lit.atom.pred])
+    return {name: next((s for s in found if all(vocab.is_subsort(s, o) for o in found)),
+                       found[0]) for name, found in sorts.items()}
+
+
+def scene_of_literals(vocab: Vocabulary, lits: list[GroundLiteral], path: str,
+                      style: str = "json") -> tuple[Scene | None, list[Diagnostic]]:
+    """A checked scene from ground facts whose sort facts declare the entities."""
+    entities = scene_entities(vocab, lits)
+    facts = list(dict.fromkeys([*sort_facts(vocab, entities), *lits]))
+    diags = validate_facts(vocab, entities, facts, style=style)
+    return (None, diags) if diags else (Scene(tuple(entities.items()), tuple(facts), path), [])
+
+
+def scene_json(vocab: Vocabulary, lits: list[GroundLiteral]) -> dict[str, object]:
+    """The JSON scene object of ground facts (what `facts --as json` writes): the entities
+    from the sort facts, the other facts as strings."""
+    entities = scene_entities(vocab, lits)
+    implied = set(sort_facts(vocab, entities))
+    return {"entities": entities, "facts": [str(x) for x in lits if x not in implied]}

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
+import re
 from functools import lru_cache
 from typing import Any
 
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import UnexpectedInput, VisitError
 
-from golsc_rules.errors import GolscError, Span, error
+from golsc_rules.errors import Diagnostic, GolscError, Span, error
 from golsc_rules.resources import grammar_path
 from golsc_rules.syntax import ast
 from golsc_rules.syntax.errors import parse_error
@@ -185,6 +186,55 @@ def parse_rules_file(src: Source) -> ast.AFile:
     check_depth(src)
     rules, priorities = _run(src, src.text, "file", 0, "rule file")
     return ast.AFile(src.path, rules, tuple(collect_comments(src)), priorities)
+
+
+# A block starts with `rule` or `priority` at the start of a line (strings never do in practice).
+_BLOCK_START = re.compile(r"^[ \t]*(?:rule|priority)\b", re.MULTILINE)
+
+
+def parse_rules_file_recovering(src: Source) -> tuple[ast.AFile, list[Diagnostic]]:
+    """Parse a .rules file, recovering from syntax errors at the next `rule` or `priority`
+    block, so the blocks after an error are still parsed and checked. The first diagnostic
+    is the one `parse_rules_file` raises; the AFile holds every block that parsed."""
+    check_depth(src)
+    starts = [m.start() for m in _BLOCK_START.finditer(src.text)]
+    rules: list[ast.ARule] = []
+    priorities: list[ast.APriority] = []
+    diags: list[Diagnostic] = []
+    pos: int | None = 0
+    while pos is not None:
+        pos = _parse_from(src, pos, starts, rules, priorities, diags)
+    return ast.AFile(src.path, tuple(rules), tuple(collect_comments(src)),
+                     tuple(priorities)), diags
+
+
+def _parse_from(src: Source, pos: int, starts: list[int], rules: list[ast.ARule],
+                priorities: list[ast.APriority], diags: list[Diagnostic]) -> int | None:
+    """Parse src.text[pos:] into `rules` and `priorities`; on an error, keep the blocks before
+    the broken one and return where to resume (None when done)."""
+    try:
+        found = _run(src, src.text[pos:], "file", pos, "rule file")
+    except GolscError as exc:
+        diags.extend(exc.diagnostics)
+        span = exc.diagnostics[0].span if exc.diagnostics else None
+        at = span.start if span is not None else len(src.text)
+        # an error on a block's first word means the block before it is unfinished
+        broken = max((s for s in starts if pos <= s < at), default=pos)
+        if broken > pos:
+            try:  # the blocks before the broken one parse on their own
+                _keep(_run(src, src.text[pos:broken], "file", pos, "rule file"),
+                      rules, priorities)
+            except GolscError:
+                pass
+        return next((s for s in starts if s >= at and s > pos), None)
+    _keep(found, rules, priorities)
+    return None
+
+
+def _keep(found: tuple[tuple[ast.ARule, ...], tuple[ast.APriority, ...]],
+          rules: list[ast.ARule], priorities: list[ast.APriority]) -> None:
+    rules.extend(found[0])
+    priorities.extend(found[1])
 
 
 def collect_comments(src: Source) -> list[ast.Comment]:

@@ -24,15 +24,20 @@ def coverage_lines(result: SuiteResult) -> list[str]:
     return lines
 
 
-def render_text(result: SuiteResult, verbose: bool = False) -> str:
+def render_text(result: SuiteResult, verbose: bool = False, quiet: bool = False,
+                not_run: int = 0) -> str:
     """One line per case; a failure's details always, a pass's proofs with `verbose`; then the
-    coverage and the `N passed, N failed` line last."""
+    coverage and the `N passed, N failed` line last. `quiet`: only the failures, the coverage
+    count without the uncovered list, and the summary line. `not_run`: cases left out by -x."""
     lines: list[str] = []
     for case in result.cases:
-        lines.extend(case_lines(case, verbose))
-    if result.cases:
+        if not (quiet and case.passed):
+            lines.extend(case_lines(case, verbose and not quiet))
+    if lines:
         lines.append("")
-    lines.extend(coverage_lines(result))
+    lines.extend(coverage_lines(result)[:1] if quiet else coverage_lines(result))
+    if not_run:
+        lines.append(f"{not_run} not run: stopped at the first failure (-x)")
     lines.append(summary_line(result))
     return "\n".join(lines)
 

@@ -24,9 +24,16 @@ _ALTERNATIVES = 64  # derivations of one atom tried when looking for a proof tha
 _SHOWN_RULES = 3  # rules explained for a goal that does not follow (required ones always)
 
 
-def run_suite(engine: Engine, cases: Sequence[Case], rule_ids: Iterable[str]) -> SuiteResult:
-    """Run every case; coverage is counted over `rule_ids` (in their order)."""
-    results = tuple(run_case(engine, c) for c in cases)
+def run_suite(engine: Engine, cases: Sequence[Case], rule_ids: Iterable[str],
+              stop_on_failure: bool = False) -> SuiteResult:
+    """Run every case (up to the first failure with `stop_on_failure`); coverage is counted
+    over `rule_ids` (in their order)."""
+    done: list[CaseResult] = []
+    for c in cases:
+        done.append(run_case(engine, c))
+        if stop_on_failure and not done[-1].passed:
+            break
+    results = tuple(done)
     used: set[str] = set()
     for r in results:
         for g in r.goals:
