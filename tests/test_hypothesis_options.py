@@ -5,11 +5,10 @@ memo by the multiset of cubes (`model.canonical`)."""
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
 from golsc_rules.comm import encoder as enc
 from golsc_rules.comm.message import as_lit, code_for
-from golsc_rules.comm.round import make_context, run_round, select_uplink, uplink_scorer
+from golsc_rules.comm.round import run_round, select_uplink, uplink_scorer
 from golsc_rules.inductive.model import (
     SCEPTICAL_EXCEPTION_RATE,
     Evidence,
@@ -20,24 +19,9 @@ from golsc_rules.inductive.model import (
     sceptical_prior,
     score_rule,
 )
-from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.ir.rounds import load_round
 from golsc_rules.resources import corpus_dir
-
-
-@pytest.fixture(scope="module")
-def ctx():  # type: ignore[no-untyped-def]
-    corpus, _ = load_corpus()
-    return make_context(corpus)
-
-
-def _evidence(m, rng: np.random.Generator, ents: tuple[str, ...], dense: bool) -> Evidence:  # type: ignore[no-untyped-def]
-    values = {}
-    for p, pos in m.language.slots:
-        for _ in range(int(rng.integers(0, 6 if dense else 2))):
-            args = tuple(str(x) for x in rng.choice(ents, len(pos), replace=True))
-            values[(p, args)] = bool(rng.random() < 0.5)
-    return Evidence(ents, values)
+from test_fast_paths import _evidence, ctx  # noqa: F401 - the shared fixture and evidence
 
 
 def test_pair_activation_is_score_rules_pairs_and_makes_the_subject_activation(ctx) -> None:  # type: ignore[no-untyped-def]

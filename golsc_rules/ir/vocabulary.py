@@ -350,7 +350,9 @@ class _Builder:
         self.preds[d.name] = Predicate(d.name, d.kind, tuple(n for n, _ in d.sorts), template,
                                        fields["means"][0], threshold, None, d.span)
 
-    def pattern(self, v: VLit) -> Pattern:
+    def _declared(self, v: VLit | CLit) -> Predicate:
+        """The declared predicate of a literal of a declaration, with its arity checked
+        (V201, V202)."""
         p = self.preds.get(v.pred)
         if p is None:
             found = difflib.get_close_matches(v.pred, list(self.preds), n=1)
@@ -359,6 +361,10 @@ class _Builder:
         if len(v.args) != p.arity:
             raise GolscError(error("V202", f"'{v.pred}' takes {p.arity} arguments, not "
                                    f"{len(v.args)}", v.span, "fix the argument list"))
+        return p
+
+    def pattern(self, v: VLit) -> Pattern:
+        p = self._declared(v)
         modality = Modality(v.modality) if v.modality else None
         if (modality is None) != p.observable:
             raise GolscError(error("V217", "an action needs a modality and an observable takes "
@@ -367,14 +373,7 @@ class _Builder:
         return Pattern(modality, v.pred, v.args)
 
     def never_lit(self, v: CLit) -> NeverLit:
-        p = self.preds.get(v.pred)
-        if p is None:
-            found = difflib.get_close_matches(v.pred, list(self.preds), n=1)
-            raise GolscError(error("V201", f"unknown predicate '{v.pred}'", v.span,
-                                   f"did you mean '{found[0]}'?" if found else "declare it"))
-        if len(v.args) != p.arity:
-            raise GolscError(error("V202", f"'{v.pred}' takes {p.arity} arguments, not "
-                                   f"{len(v.args)}", v.span, "fix the argument list"))
+        p = self._declared(v)
         if not p.observable:
             raise GolscError(error("V219", f"'{v.pred}' is an action: a constraint is over "
                                    "observables", v.span, "state what cannot be observed; "
