@@ -329,3 +329,42 @@ def test_export_to_lists_its_choices() -> None:
     assert EXPORT_FORMATS == tuple(sorted(EXPORTERS))
     code, out = cli("export", "--help")
     assert code == 0 and "asp|smtlib|tptp" in out
+
+
+# ---- colour on a terminal only ----------------------------------------------------------------
+def test_diagnostics_are_coloured_on_a_terminal_only(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    from golsc_rules.cli.common import use_colour
+    from golsc_rules.errors import error
+    from golsc_rules.lint.render import render_text
+
+    class Tty:
+        def isatty(self) -> bool:
+            return True
+
+    class Pipe:
+        def isatty(self) -> bool:
+            return False
+
+    monkeypatch.delenv("NO_COLOR", raising=False)
+    monkeypatch.delenv("FORCE_COLOR", raising=False)
+    assert use_colour(Tty()) and not use_colour(Pipe())
+    monkeypatch.setenv("NO_COLOR", "1")
+    assert not use_colour(Tty())
+    monkeypatch.delenv("NO_COLOR")
+    monkeypatch.setenv("FORCE_COLOR", "1")
+    assert use_colour(Pipe())
+    d = error("V201", "unknown predicate 'Stoped'", None, "did you mean 'Stopped'?")
+    plain, painted = render_text([d], lambda p: None), render_text([d], lambda p: None, True)
+    assert "\x1b[" not in plain and plain == "V201 error: unknown predicate 'Stoped'\n" \
+        "  help: did you mean 'Stopped'?"
+    assert "\x1b[1;31merror\x1b[0m" in painted and "\x1b[36mhelp\x1b[0m" in painted
+    # what a pipe receives (typer's runner is not a terminal): no escape codes
+    from typer.testing import CliRunner
+
+    from golsc_rules.cli.main import app
+
+    monkeypatch.delenv("FORCE_COLOR")
+    from conftest import REPO
+
+    out = CliRunner().invoke(app, ["lint", str(REPO / "docs" / "examples" / "typo.rules")])
+    assert out.exit_code == 1 and "V201" in out.stdout and "\x1b[" not in out.stdout

@@ -4,6 +4,8 @@ loading a corpus or a scene or exiting with the right code."""
 
 from __future__ import annotations
 
+import os
+import sys
 from collections.abc import Callable, Collection
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any, NoReturn, Optional, TypeVar
@@ -145,8 +147,21 @@ def print_diagnostics(diags: list[Diagnostic], corpus: Corpus | None = None,
     """Diagnostics with their source lines and carets, to standard error."""
     from golsc_rules.lint.render import render_text
 
+    colour = use_colour(sys.stderr)
     typer.echo(render_text(sorted(diags, key=Diagnostic.sort_key),
-                           source_lookup(corpus, sources)), err=True)
+                           source_lookup(corpus, sources), colour=colour),
+               err=True, color=colour)
+
+
+def use_colour(stream: object) -> bool:
+    """Colour for a terminal only: never in a pipe or a file, never with NO_COLOR set
+    (no-color.org), always with FORCE_COLOR set."""
+    if os.environ.get("NO_COLOR"):
+        return False
+    if os.environ.get("FORCE_COLOR"):
+        return True
+    isatty = getattr(stream, "isatty", None)
+    return bool(isatty and isatty())
 
 
 def plural(n: int, word: str) -> str:

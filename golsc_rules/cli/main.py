@@ -25,6 +25,7 @@ from golsc_rules.cli.common import (
     corpus_choice,
     flag,
     find_rule_or_exit,
+    use_colour,
     load_corpus_or_exit,
     plural,
     say_corpus,
@@ -222,7 +223,9 @@ def _lint_statistics(result: LintResult, output_format: LintFormat, fixable: set
 def _lint_findings(result: LintResult, output_format: LintFormat) -> None:
     diags = result.diagnostics
     if output_format is LintFormat.text and diags:
-        typer.echo(lint_render.render_text(diags, source_lookup(result.corpus)))
+        colour = use_colour(sys.stdout)
+        typer.echo(lint_render.render_text(diags, source_lookup(result.corpus), colour=colour),
+                   color=colour)
         typer.echo("")
     elif output_format is LintFormat.json:
         typer.echo(lint_render.render_json(diags))

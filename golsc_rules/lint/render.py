@@ -15,12 +15,25 @@ from golsc_rules.syntax.source import Source
 SourceLookup = Callable[[str], Source | None]
 
 
-def render_text(diags: Sequence[Diagnostic], lookup: SourceLookup) -> str:
-    """ruff-like: `path:line:col: CODE message`, the source line, a caret, a help line."""
+#: ANSI styles of the text output on a terminal (`render_text(colour=True)`)
+_STYLE = {"error": "\x1b[1;31m", "warning": "\x1b[1;33m", "info": "\x1b[1;34m",
+          "code": "\x1b[1m", "help": "\x1b[36m"}
+_RESET = "\x1b[0m"
+
+
+def _paint(text: str, style: str, colour: bool) -> str:
+    return f"{_STYLE.get(style, '')}{text}{_RESET}" if colour and style in _STYLE else text
+
+
+def render_text(diags: Sequence[Diagnostic], lookup: SourceLookup, colour: bool = False) -> str:
+    """ruff-like: `path:line:col: CODE message`, the source line, a caret, a help line; with
+    `colour`, the code, severity, caret and help in ANSI colours (for a terminal)."""
     blocks = []
     for d in diags:
         where = f"{d.span}: " if d.span else ""
-        lines = [f"{where}{d.code} {d.severity.value}: {d.message}"]
+        sev = d.severity.value
+        lines = [f"{where}{_paint(d.code, 'code', colour)} {_paint(sev, sev, colour)}: "
+                 f"{d.message}"]
         src = lookup(d.span.path) if d.span else None
         if src is not None and d.span is not None:
             text = src.line_text(d.span.line).expandtabs(1)
@@ -29,9 +42,10 @@ def render_text(diags: Sequence[Diagnostic], lookup: SourceLookup) -> str:
                             else len(text) - d.span.col + 1)
                 gutter = f"{d.span.line:>4} | "
                 lines.append(gutter + text)
-                lines.append(" " * (len(gutter) + d.span.col - 1) + "^" * min(width, 80))
+                lines.append(" " * (len(gutter) + d.span.col - 1)
+                             + _paint("^" * min(width, 80), sev, colour))
         if d.help:
-            lines.append(f"  help: {d.help}")
+            lines.append(f"  {_paint('help', 'help', colour)}: {d.help}")
         blocks.append("\n".join(lines))
     return "\n\n".join(blocks)
 
