@@ -154,6 +154,19 @@ class CliResult:
         return self.stdout + self.stderr
 
 
+def invoke(*args: object) -> CliResult:
+    """The command in this process (typer's runner: a process start costs about a second). Bad
+    input must be an exit with a message, never an exception escaping the command."""
+    from typer.testing import CliRunner
+
+    from golsc_rules.cli.main import app
+
+    result = CliRunner().invoke(app, [str(a) for a in args])
+    assert result.exception is None or isinstance(result.exception, SystemExit), \
+        repr(result.exception)
+    return CliResult(result.exit_code, result.stdout, result.stderr)
+
+
 def _cli_command() -> list[str]:
     script = Path(sys.executable).with_name("golsc-rules")
     if script.is_file() and os.access(script, os.X_OK):

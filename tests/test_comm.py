@@ -22,6 +22,7 @@ from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.ir.program import Kind, Lit
 from golsc_rules.ir.rounds import load_round, parse_round
 from golsc_rules.syntax.source import decode_source
+from conftest import invoke
 
 ROOT = Path(__file__).resolve().parent.parent
 ROUNDS = sorted((ROOT / "corpus" / "rounds").glob("*.json"))
@@ -178,17 +179,7 @@ def _process(*args: str) -> subprocess.CompletedProcess[str]:
                           capture_output=True, text=True, cwd=ROOT)
 
 
-def _cli(*args: str) -> subprocess.CompletedProcess[str]:
-    """The command in this process (typer's runner): a process start costs a second."""
-    from typer.testing import CliRunner
-
-    from golsc_rules.cli.main import app
-
-    result = CliRunner().invoke(app, list(args))
-    assert result.exception is None or isinstance(result.exception, SystemExit), \
-        repr(result.exception)
-    return subprocess.CompletedProcess(list(args), result.exit_code, result.stdout,
-                                       result.stderr)
+_cli = invoke
 
 
 def test_round_command_json_fields_and_bytes(tmp_path: Path) -> None:
@@ -196,7 +187,7 @@ def test_round_command_json_fields_and_bytes(tmp_path: Path) -> None:
     path.write_text(json.dumps(SMALL), encoding="utf-8")
     first = _cli("round", str(path), "--strategy", "uniform", "--budget", "3", "--format", "json")
     second = _cli("round", str(path), "--strategy", "uniform", "--budget", "3", "--format", "json")
-    assert first.returncode == 0, first.stderr
+    assert first.code == 0, first.stderr
     assert first.stdout == second.stdout
     data = json.loads(first.stdout)
     for v in data["vehicles"].values():
@@ -214,19 +205,19 @@ def test_score_and_calibrate_commands(tmp_path: Path) -> None:
     path = tmp_path / "small.json"
     path.write_text(json.dumps(SMALL), encoding="utf-8")
     out = _cli("score", str(path), "--for", "v2", "--budget", "3", "--format", "json")
-    assert out.returncode == 0, out.stderr
+    assert out.code == 0, out.stderr
     data = json.loads(out.stdout)
     assert len(data["message"]) == 3 and data["bits"] > 0
     assert all(0.0 <= h["posterior"] <= 1.0 for h in data["hypotheses"])
     priors = tmp_path / "priors.json"
     out = _cli("calibrate", str(path), "-o", str(priors))
-    assert out.returncode == 0, out.stderr
+    assert out.code == 0, out.stderr
     stored = json.loads(priors.read_text())
     assert stored["source"][0]["path"].endswith("small.json") and stored["rates"]
     assert all(0 < r < 1 for r in stored["rates"].values())
     out = _cli("score", str(path), "--prior", "calibrated", "--priors", str(priors),
                "--budget", "2", "--format", "json")
-    assert out.returncode == 0, out.stderr
+    assert out.code == 0, out.stderr
 
 
 def _critical(rep) -> list[str]:  # type: ignore[no-untyped-def]

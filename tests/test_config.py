@@ -9,10 +9,8 @@ import sys
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from conftest import REPO, block, write_corpus
-from golsc_rules.cli.main import app
+from conftest import REPO, block, invoke, write_corpus
 from golsc_rules.config import Config, choose_corpus, discover, find_config, load_config
 from golsc_rules.errors import GolscError
 from golsc_rules.ir import cache
@@ -47,17 +45,7 @@ def own_cache(cache_root: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     return cache_root
 
 
-class Run:
-    def __init__(self, code: int, stdout: str, stderr: str) -> None:
-        self.code, self.stdout, self.stderr = code, stdout, stderr
-        self.output = stdout + stderr
-
-
-def cli(*args: object) -> Run:
-    result = CliRunner().invoke(app, [str(a) for a in args])
-    assert result.exception is None or isinstance(result.exception, SystemExit), \
-        repr(result.exception)
-    return Run(result.exit_code, result.stdout, result.stderr)
+cli = invoke
 
 
 # ---- discovery ------------------------------------------------------------------------------

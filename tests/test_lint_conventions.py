@@ -10,10 +10,8 @@ import subprocess
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from conftest import CLEAN_RULES, VOCAB_TEXT, write_corpus
-from golsc_rules.cli.main import app
+from conftest import CLEAN_RULES, VOCAB_TEXT, CliResult, invoke, write_corpus
 from golsc_rules.fmt import format_path
 from golsc_rules.lint.noqa import directives
 from golsc_rules.lint.runner import lint
@@ -27,17 +25,8 @@ SYNTAX_ERROR = 'rule TS-050 "Broken"\n  handbook "Right-of-way and intersections
                "  fol forall x. Stopped(x) -> must Stop(x\n"
 
 
-class Run:
-    def __init__(self, code: int, stdout: str, stderr: str) -> None:
-        self.code, self.stdout, self.stderr = code, stdout, stderr
-        self.output = stdout + stderr
-
-
-def cli(*args: object) -> Run:
-    result = CliRunner().invoke(app, ["--isolated", *map(str, args)])
-    assert result.exception is None or isinstance(result.exception, SystemExit), \
-        repr(result.exception)
-    return Run(result.exit_code, result.stdout, result.stderr)
+def cli(*args: object) -> CliResult:
+    return invoke("--isolated", *args)
 
 
 def rule(n: int, fol: str) -> str:

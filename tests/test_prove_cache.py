@@ -9,10 +9,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from conftest import block, write_corpus
-from typer.testing import CliRunner
+from conftest import block, invoke, write_corpus
 
-from golsc_rules.cli.main import app
 from golsc_rules.ir.corpus import load_corpus
 from golsc_rules.logic.cache import VerdictCache, open_cache
 from golsc_rules.logic.checks import run_checks
@@ -109,8 +107,8 @@ def test_a_wall_clock_unknown_is_not_cached(tmp_path):
 
 
 def _cli(*args: str | Path) -> tuple[int, str]:
-    r = CliRunner().invoke(app, [str(a) for a in args])
-    return r.exit_code, r.stdout
+    r = invoke(*args)
+    return r.code, r.stdout
 
 
 def test_identical_reports_with_and_without_the_cache(tmp_path, monkeypatch):

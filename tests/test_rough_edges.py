@@ -7,10 +7,8 @@ import re
 from pathlib import Path
 
 import pytest
-from typer.testing import CliRunner
 
-from conftest import CLEAN_RULES, write_corpus
-from golsc_rules.cli.main import app
+from conftest import CLEAN_RULES, invoke, write_corpus
 
 BAD_RULE = ('rule TS-009 "t"\n  handbook "Right-of-way and intersections > X"\n'
             '  fol forall x. Vehicle(x) & Stoped(x) -> must Stop(x)\n')
@@ -18,18 +16,7 @@ SCENE = '{"entities": {"v1": "vehicle", "p1": "pedestrian"},\n "facts": ["Stoppe
 ROUND = '{"entities": {"v1": "vehicle"}, "views": {"v1": ["Stopped(v1)"]}}\n'
 
 
-class Run:
-    def __init__(self, code: int, stdout: str, stderr: str) -> None:
-        self.code, self.stdout, self.stderr = code, stdout, stderr
-        self.output = stdout + stderr
-
-
-def cli(*args: object) -> Run:
-    result = CliRunner().invoke(app, [str(a) for a in args])
-    # bad input is an exit with a message, never an exception escaping the command
-    assert result.exception is None or isinstance(result.exception, SystemExit), \
-        repr(result.exception)
-    return Run(result.exit_code, result.stdout, result.stderr)
+cli = invoke
 
 
 @pytest.fixture

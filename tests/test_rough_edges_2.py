@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from conftest import CLEAN_RULES, write_corpus
+from conftest import CLEAN_RULES, invoke, write_corpus
 from golsc_rules.cli.main import app
 from golsc_rules.errors import GolscError
 from golsc_rules.syntax.fol import parse_rules_file, parse_rules_file_recovering
@@ -22,10 +22,8 @@ BROKEN_THEN_TYPO = (
 
 
 def cli(*args: object) -> tuple[int, str]:
-    result = CliRunner().invoke(app, [str(a) for a in args])
-    assert result.exception is None or isinstance(result.exception, SystemExit), \
-        repr(result.exception)
-    return result.exit_code, result.stdout + result.stderr
+    result = invoke(*args)
+    return result.code, result.output
 
 
 # ---- 1. one syntax error no longer hides the rest of the file --------------------------------
